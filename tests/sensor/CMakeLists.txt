@@ -1,0 +1,3 @@
+add_executable(test_sensor_model test_vision_sensor.cpp)
+target_link_libraries(test_sensor_model PRIVATE aar_sensor_model GTest::gtest_main)
+gtest_discover_tests(test_sensor_model DISCOVERY_TIMEOUT 60)
