@@ -1,0 +1,7 @@
+add_executable(test_receiver_model
+  test_f16.cpp)
+target_link_libraries(test_receiver_model PRIVATE aar_receiver_model nlohmann_json::nlohmann_json
+  GTest::gtest_main)
+target_compile_definitions(test_receiver_model PRIVATE
+  AAR_F16_REFERENCE_FILE="${AAR_DATA_DIR}/f16_reference_trim.json")
+gtest_discover_tests(test_receiver_model DISCOVERY_TIMEOUT 60)
