@@ -1,0 +1,110 @@
+#pragma once
+// The one place where aarsim talks to Fast DDS: participant creation from the XML QoS
+// profiles in deploy/qos/, topic registration, typed writers and readers. Services use
+// node.h instead; the time master, the recorder and tests use this directly.
+#include <fastdds/dds/core/condition/StatusCondition.hpp>
+#include <fastdds/dds/core/condition/WaitSet.hpp>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include <map>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "aar/topics.h"
+
+namespace aar {
+
+namespace dds = eprosima::fastdds::dds;
+
+class DdsError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// QoS profile names defined in every deploy/qos/*.xml file.
+namespace qos {
+constexpr const char* participant = "aar_participant";
+constexpr const char* data_writer = "aar_data_writer";      // vehicle/state topics
+constexpr const char* data_reader = "aar_data_reader";
+constexpr const char* control_writer = "aar_control_writer"; // Join, Tick
+constexpr const char* control_reader = "aar_control_reader";
+constexpr const char* done_writer = "aar_done_writer";       // StepDone (MANUAL_BY_TOPIC liveliness)
+constexpr const char* done_reader = "aar_done_reader";
+}  // namespace qos
+
+/// Path of the QoS profile file for a profile name ("local", "udp", "discovery"):
+/// $AAR_QOS_DIR/<name>.xml, else the source tree's deploy/qos/<name>.xml. A name that
+/// ends in ".xml" is taken as a path.
+std::string qos_profile_path(const std::string& name);
+
+class Participant {
+ public:
+  /// Loads the profile file (once per process) and creates a participant on `domain`.
+  Participant(int domain, const std::string& qos_profile, const std::string& name);
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  dds::DomainParticipant* get() const { return participant_; }
+
+  template <class T>
+  dds::DataWriter* writer(const char* profile = qos::data_writer) {
+    return create_writer(topic<T>(), profile);
+  }
+  template <class T>
+  dds::DataReader* reader(const char* profile = qos::data_reader) {
+    return create_reader(topic<T>(), profile);
+  }
+  template <class T>
+  dds::Topic* topic() {
+    return topic_impl(TopicTraits<T>::name, [] { return new typename TopicTraits<T>::PubSub(); });
+  }
+  /// Deletes a reader (and its conditions: see FASTDDS.md on read conditions).
+  void remove_reader(dds::DataReader* r);
+
+ private:
+  dds::Topic* topic_impl(const std::string& name, const std::function<dds::TopicDataType*()>& make);
+  dds::DataWriter* create_writer(dds::Topic* t, const char* profile);
+  dds::DataReader* create_reader(dds::Topic* t, const char* profile);
+  dds::DomainParticipant* participant_ = nullptr;
+  dds::Publisher* publisher_ = nullptr;
+  dds::Subscriber* subscriber_ = nullptr;
+  std::map<std::string, dds::Topic*> topics_;
+  std::vector<dds::TypeSupport> types_;
+};
+
+/// Write a sample; throws DdsError if Fast DDS refuses it.
+template <class T>
+void write_sample(dds::DataWriter* w, T& sample) {
+  if (!w->write(&sample)) {
+    throw DdsError(std::string("DDS write failed on topic ") + TopicTraits<T>::name);
+  }
+}
+
+/// Take every available sample with valid data; calls f(sample, info).
+template <class T, class F>
+size_t take_all(dds::DataReader* r, F&& f) {
+  size_t n = 0;
+  T sample;
+  dds::SampleInfo info;
+  while (r->take_next_sample(&sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+    if (info.valid_data) {
+      f(sample, info);
+      ++n;
+    }
+  }
+  return n;
+}
+
+std::string handle_to_string(const dds::InstanceHandle_t& h);
+
+}  // namespace aar

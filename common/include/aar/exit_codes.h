@@ -1,0 +1,11 @@
+#pragma once
+// Exit codes of every aarsim executable (documented in README.md, "Exit codes").
+namespace aar::exit_code {
+constexpr int ok = 0;             // run completed (STOP reached)
+constexpr int internal = 1;       // unexpected internal error (a bug: please report it)
+constexpr int bad_input = 2;      // bad command line or scenario file; nothing was started
+constexpr int aborted = 3;        // the run was aborted because of another participant
+constexpr int failed = 4;         // this participant failed (its step threw, or its inputs were invalid)
+constexpr int join_timeout = 5;   // the roster did not complete (master), or no master was found
+constexpr int lost_master = 6;    // the time master vanished or stopped granting steps
+}  // namespace aar::exit_code

@@ -1,0 +1,30 @@
+#include "aar/schema.h"
+
+namespace aar::schema {
+
+// Owner: atmosphere service. Facts: DESIGN.md section 4 and MODELS.md "Atmosphere".
+std::vector<Param> atmosphere_section() {
+  using T = Type;
+  return {
+      {"atmosphere", T::Section, "", 0, 0, "", "atmosphere service: ISA, turbulence, gust, wake"},
+      {"atmosphere.prevailing_wind_ned_mps", T::Vec3, "[0, 0, 0]", -100, 100, "m/s", "steady wind, NED"},
+      {"atmosphere.turbulence", T::Section, "", 0, 0, "", "Dryden turbulence (MIL-F-8785C)"},
+      {"atmosphere.turbulence.level", T::String, "light", 0, 0, "",
+       "probability-of-exceedance level: none, small (1e-1), light (1e-2), moderate (1e-3), "
+       "severe (1e-5), or sigma (use sigma_mps)",
+       {"none", "small", "1e-1", "light", "1e-2", "moderate", "1e-3", "severe", "1e-5", "sigma"}},
+      {"atmosphere.turbulence.sigma_mps", T::Float, "0", 0, 50, "m/s", "explicit intensity when level is sigma"},
+      {"atmosphere.turbulence.rates", T::Bool, "true", 0, 0, "", "also generate the angular-rate terms p, q, r"},
+      {"atmosphere.turbulence.seed", T::Seed, "", 0, 0, "", "seed of the turbulence field"},
+      {"atmosphere.gust", T::Section, "", 0, 0, "", "1-cosine discrete gust"},
+      {"atmosphere.gust.enabled", T::Bool, "false", 0, 0, "", ""},
+      {"atmosphere.gust.start_s", T::Float, "100", 0, 1e6, "s", "time the gust front reaches the tanker"},
+      {"atmosphere.gust.length_m", T::Vec3, "[120, 120, 80]", 0.1, 1e5, "m", "gust length d_m per axis"},
+      {"atmosphere.gust.amplitude_mps", T::Vec3, "[0, 5, 5]", -50, 50, "m/s", "gust amplitude V_m per axis, NED"},
+      {"atmosphere.wake", T::Section, "", 0, 0, "", "tanker wake: horseshoe vortex pair, Burnham-Hallock core"},
+      {"atmosphere.wake.enabled", T::Bool, "true", 0, 0, "", ""},
+      {"atmosphere.wake.scale", T::Float, "0.3", 0, 10, "", "factor on the induced velocity (the authors used 0.3)"},
+  };
+}
+
+}  // namespace aar::schema

@@ -1,0 +1,6 @@
+add_library(aar_test_participant_node STATIC node.cpp)
+target_include_directories(aar_test_participant_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(aar_test_participant_node PUBLIC aar_common)
+add_executable(aar_test_participant main.cpp)
+set_target_properties(aar_test_participant PROPERTIES OUTPUT_NAME aar-test-participant)
+target_link_libraries(aar_test_participant PRIVATE aar_test_participant_node)

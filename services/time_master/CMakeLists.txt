@@ -1,0 +1,6 @@
+add_library(aar_time_master_lib STATIC master.cpp)
+target_include_directories(aar_time_master_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(aar_time_master_lib PUBLIC aar_common)
+add_executable(aar_time_master main.cpp)
+set_target_properties(aar_time_master PROPERTIES OUTPUT_NAME aar-time-master)
+target_link_libraries(aar_time_master PRIVATE aar_time_master_lib)

@@ -1,0 +1,251 @@
+// aar-time-master: roster, INIT, strict lockstep step grants, STOP / ABORT
+// (DESIGN.md section 3; protocol in README.md).
+#include "master.h"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <set>
+#include <thread>
+
+#include "aar/exit_codes.h"
+
+namespace aar {
+
+using Clock = std::chrono::steady_clock;
+
+namespace {
+std::atomic<bool> g_signal{false};
+void on_signal(int) { g_signal = true; }
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+}  // namespace
+
+TimeMaster::TimeMaster(const Scenario& sc, const RosterEntry& self, std::shared_ptr<spdlog::logger> log,
+                       Participant& dds, bool debug)
+    : sc_(sc), self_(self), log_(std::move(log)), dds_(dds), debug_(debug) {
+  join_reader_ = dds_.reader<msg::Join>(qos::control_reader);
+  done_reader_ = dds_.reader<msg::StepDone>(qos::done_reader);
+  tick_writer_ = dds_.writer<msg::Tick>(qos::control_writer);
+  for (auto* r : {join_reader_, done_reader_}) {
+    auto& c = r->get_statuscondition();
+    dds::StatusMask mask = dds::StatusMask::data_available();
+    mask << dds::StatusMask::liveliness_changed() << dds::StatusMask::subscription_matched();
+    c.set_enabled_statuses(mask);
+    waitset_.attach_condition(c);
+  }
+  for (const auto& e : sc_.roster()) {
+    if (e.index == self_.index) continue;
+    Peer p;
+    p.entry = e;
+    peers_[e.index] = p;
+  }
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+}
+
+TimeMaster::~TimeMaster() {
+  for (auto* r : {join_reader_, done_reader_}) waitset_.detach_condition(r->get_statuscondition());
+}
+
+std::string TimeMaster::describe(const Peer& p) const {
+  std::string s = "'" + p.entry.name + "' (" + p.entry.role;
+  if (p.joined) s += ", pid " + std::to_string(p.pid) + " on " + p.host;
+  return s + ")";
+}
+
+void TimeMaster::publish(msg::RunState state, uint32_t step, const std::string& reason) {
+  msg::Tick t;
+  t.header().run_id(sc_.run_id());
+  t.header().step(step);
+  t.header().sim_time(step * sc_.dt());
+  t.state(state);
+  t.end_step(sc_.end_step());
+  t.dt(sc_.dt());
+  t.reason(reason.substr(0, 255));
+  write_sample(tick_writer_, t);
+  last_publish_ = Clock::now();
+}
+
+// Reads Joins, StepDones and status changes. Returns a non-empty abort reason when a
+// participant failed.
+std::string TimeMaster::poll(double timeout_s) {
+  dds::ConditionSeq active;
+  waitset_.wait(active, eprosima::fastrtps::Duration_t(timeout_s));
+  if (g_signal) return "the time master was interrupted (signal)";
+
+  take_all<msg::Join>(join_reader_, [&](const msg::Join& j, const dds::SampleInfo& info) {
+    if (j.header().run_id() != sc_.run_id()) {
+      log_->warn("ignored a Join from '{}' for run {} (this run is {}): another run on domain {}?", j.name().to_string(),
+                 j.header().run_id(), sc_.run_id(), sc_.domain());
+      return;
+    }
+    auto it = peers_.find(j.participant());
+    if (it == peers_.end() || it->second.entry.name != j.name().to_string() || it->second.entry.role != j.role().to_string()) {
+      log_->error("refused a Join: #{} '{}' ({}) is not in the roster of {}", j.participant(), j.name().to_string(), j.role().to_string(),
+                  sc_.origin());
+      return;
+    }
+    Peer& p = it->second;
+    if (p.joined) return;
+    p.joined = true;
+    p.pid = j.pid();
+    p.host = j.host().to_string();
+    p.join_writer = handle_to_string(info.publication_handle);
+    log_->info("joined: #{} {}", j.participant(), describe(p));
+  });
+
+  std::string failure;
+  take_all<msg::StepDone>(done_reader_, [&](const msg::StepDone& d, const dds::SampleInfo& info) {
+    if (d.header().run_id() != sc_.run_id()) return;
+    auto it = peers_.find(d.participant());
+    if (it == peers_.end()) {
+      log_->error("ignored a StepDone from roster index {} (not in the roster)", d.participant());
+      return;
+    }
+    Peer& p = it->second;
+    p.done_writer = info.publication_handle;
+    p.has_done_writer = true;
+    if (d.status() == msg::DONE_ERROR && failure.empty()) {
+      failure = "participant " + describe(p) + " failed: " + d.message().to_string();
+      return;
+    }
+    if (static_cast<int64_t>(d.header().step()) > p.done_step) {
+      p.done_step = d.header().step();
+      p.wall_step_s += d.wall_step_s();
+    }
+  });
+  if (!failure.empty()) return failure;
+
+  // A StepDone writer that lost liveliness (MANUAL_BY_TOPIC lease) or whose
+  // participant vanished: the process died or its link is gone.
+  dds::LivelinessChangedStatus lc;
+  done_reader_->get_liveliness_changed_status(lc);
+  dds::SubscriptionMatchedStatus ms;
+  done_reader_->get_subscription_matched_status(ms);
+  if (lc.not_alive_count_change > 0 || ms.current_count_change < 0) {
+    for (auto& [idx, p] : peers_) {
+      if (!p.has_done_writer) continue;
+      bool lost = (lc.not_alive_count_change > 0 && lc.last_publication_handle == p.done_writer) ||
+                  (ms.current_count_change < 0 && ms.last_publication_handle == p.done_writer);
+      if (lost && !p.finished) {
+        return "participant " + describe(p) + " lost: its liveliness expired (process died, hung hard, or its "
+               "network link is gone)";
+      }
+    }
+    // Fall back: a writer vanished that we could not attribute.
+    if (ms.current_count_change < 0 && !stopping_) {
+      for (auto& [idx, p] : peers_)
+        if (p.has_done_writer && !p.finished && p.done_writer == ms.last_publication_handle)
+          return "participant " + describe(p) + " lost";
+    }
+  }
+  return {};
+}
+
+int TimeMaster::abort_run(const std::string& reason) {
+  log_->error("ABORT: {}", reason);
+  publish(msg::RUN_ABORT, current_step_, reason);
+  // Give the ABORT a moment to reach everyone (transient local, reliable).
+  auto t0 = Clock::now();
+  while (seconds_since(t0) < 0.5) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  return exit_code::aborted;
+}
+
+int TimeMaster::run() {
+  const double join_timeout = sc_.get<double>("run.join_timeout_s");
+  const double stretch = debug_ ? 1000.0 : 1.0;
+  const double deadline = sc_.get<double>("run.step_deadline_s") * stretch;
+  const double regrant = sc_.get<double>("run.regrant_s");
+  const double progress_every = sc_.get<double>("run.progress_interval_s");
+  const uint32_t end = sc_.end_step();
+  log_->info("run {} of scenario '{}' ({}), seed {}, domain {}: {} participants, {} steps of {} s", sc_.run_id(),
+             sc_.name(), sc_.origin(), sc_.seed(), sc_.domain(), peers_.size(), end, sc_.dt());
+
+  // 1. Roster.
+  auto t_join = Clock::now();
+  while (true) {
+    std::string f = poll(0.05);
+    if (!f.empty()) return abort_run(f);
+    size_t joined = 0;
+    for (auto& [i, p] : peers_) joined += p.joined;
+    if (joined == peers_.size()) break;
+    if (seconds_since(t_join) > join_timeout * stretch) {
+      std::string missing;
+      for (auto& [i, p] : peers_)
+        if (!p.joined) missing += (missing.empty() ? "" : ", ") + p.entry.name + " (" + p.entry.role + ")";
+      std::string reason = "roster incomplete after " + std::to_string(static_cast<int>(join_timeout)) +
+                           " s; missing: " + missing + ". Start them with --scenario " + sc_.origin() +
+                           " on domain " + std::to_string(sc_.domain());
+      log_->error("{}", reason);
+      publish(msg::RUN_ABORT, 0, reason);
+      std::this_thread::sleep_for(std::chrono::milliseconds(300));
+      return exit_code::join_timeout;
+    }
+  }
+  log_->info("roster complete ({} participants) in {:.2f} s", peers_.size(), seconds_since(t_join));
+
+  // 2. INIT, then steps. A step k is complete when every participant reported outputs
+  // stamped k+1 (INIT: stamped 0).
+  auto t_run = Clock::now();
+  auto last_progress = Clock::now();
+  for (int64_t k = -1; k < static_cast<int64_t>(end); ++k) {
+    current_step_ = static_cast<uint32_t>(std::max<int64_t>(k, 0));
+    if (k < 0)
+      publish(msg::RUN_INIT, 0, "");
+    else
+      publish(msg::RUN_STEP, static_cast<uint32_t>(k), "");
+    auto t_step = Clock::now();
+    const int64_t want = k + 1;
+    while (true) {
+      bool all = true;
+      for (auto& [i, p] : peers_) all &= p.done_step >= want;
+      if (all) break;
+      std::string f = poll(0.02);
+      if (!f.empty()) return abort_run(f);
+      all = true;
+      for (auto& [i, p] : peers_) all &= p.done_step >= want;
+      if (all) break;
+      if (seconds_since(t_step) > deadline) {
+        std::string late;
+        for (auto& [i, p] : peers_)
+          if (p.done_step < want) late += (late.empty() ? "" : ", ") + describe(p);
+        return abort_run("step " + std::to_string(std::max<int64_t>(k, 0)) + (k < 0 ? " (INIT)" : "") +
+                         " missed its deadline of " + std::to_string(deadline) + " s: no answer from " + late +
+                         " (hung, or waiting for an input that never came; see its log)");
+      }
+      if (seconds_since(last_publish_) > regrant) {
+        // Lost samples: re-publish the current grant (participants answer idempotently).
+        if (k < 0)
+          publish(msg::RUN_INIT, 0, "");
+        else
+          publish(msg::RUN_STEP, static_cast<uint32_t>(k), "");
+        ++regrants_;
+      }
+    }
+    if (seconds_since(last_progress) >= progress_every) {
+      last_progress = Clock::now();
+      const double wall = seconds_since(t_run);
+      const double t_sim = (k + 1) * sc_.dt();
+      log_->info("progress: t = {:.2f} s of {:.2f} s, step {}/{}, {:.0f} steps/s, real-time factor {:.1f}", t_sim,
+                 end * sc_.dt(), k + 1, end, (k + 1) / wall, t_sim / wall);
+    }
+  }
+  const double wall = seconds_since(t_run);
+  stopping_ = true;
+  publish(msg::RUN_STOP, end, "");
+  log_->info("summary: {} steps, simulated {:.3f} s, wall {:.3f} s, {:.1f} steps/s, real-time factor {:.2f}, "
+             "{} re-grants",
+             end, end * sc_.dt(), wall, end / wall, end * sc_.dt() / wall, regrants_);
+  // Wait until every participant has left (so STOP reached them), at most 5 s.
+  auto t_stop = Clock::now();
+  while (seconds_since(t_stop) < 5.0) {
+    dds::SubscriptionMatchedStatus ms;
+    done_reader_->get_subscription_matched_status(ms);
+    if (ms.current_count == 0) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return exit_code::ok;
+}
+
+}  // namespace aar

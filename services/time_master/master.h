@@ -1,0 +1,59 @@
+#pragma once
+// The time master: waits for the scenario's roster, grants INIT and steps in strict
+// lockstep, and stops or aborts the run (DESIGN.md section 3).
+#include <spdlog/logger.h>
+
+#include <atomic>
+#include <chrono>
+#include <map>
+#include <memory>
+#include <string>
+
+#include "aar/dds.h"
+#include "aar/scenario.h"
+
+namespace aar {
+
+class TimeMaster {
+ public:
+  TimeMaster(const Scenario& sc, const RosterEntry& self, std::shared_ptr<spdlog::logger> log, Participant& dds,
+             bool debug);
+  ~TimeMaster();
+  /// Runs to STOP or ABORT; returns an exit code (exit_codes.h).
+  int run();
+
+ private:
+  struct Peer {
+    RosterEntry entry;
+    bool joined = false;
+    uint32_t pid = 0;
+    std::string host;
+    std::string join_writer;
+    dds::InstanceHandle_t done_writer;
+    bool has_done_writer = false;
+    int64_t done_step = -1;
+    double wall_step_s = 0;
+    bool finished = false;
+  };
+  std::string poll(double timeout_s);
+  void publish(msg::RunState state, uint32_t step, const std::string& reason);
+  int abort_run(const std::string& reason);
+  std::string describe(const Peer& p) const;
+
+  const Scenario& sc_;
+  RosterEntry self_;
+  std::shared_ptr<spdlog::logger> log_;
+  Participant& dds_;
+  bool debug_;
+  dds::DataReader* join_reader_;
+  dds::DataReader* done_reader_;
+  dds::DataWriter* tick_writer_;
+  dds::WaitSet waitset_;
+  std::map<uint16_t, Peer> peers_;
+  uint32_t current_step_ = 0;
+  bool stopping_ = false;
+  uint64_t regrants_ = 0;
+  std::chrono::steady_clock::time_point last_publish_;
+};
+
+}  // namespace aar

@@ -1,0 +1,16 @@
+include(GoogleTest)
+set(AAR_TESTS "" CACHE STRING "test folders to build (semicolon list); empty: all")
+# Each test folder has its own CMakeLists.txt. Tests that start DDS participants use a
+# private domain id each (see tests/common/README or aar_test_domain()).
+set(AAR_TEST_BIN_DIR ${CMAKE_BINARY_DIR}/bin)
+file(GLOB _aar_test_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+list(SORT _aar_test_dirs)
+foreach(_d ${_aar_test_dirs})
+  get_filename_component(_n ${_d} NAME)
+  if(AAR_TESTS AND NOT _n IN_LIST AAR_TESTS)
+    continue()
+  endif()
+  if(IS_DIRECTORY ${_d} AND EXISTS ${_d}/CMakeLists.txt)
+    add_subdirectory(${_d})
+  endif()
+endforeach()
