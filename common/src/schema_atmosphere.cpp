@@ -12,10 +12,17 @@ std::vector<Param> atmosphere_section() {
       {"atmosphere.turbulence.level", T::String, "light", 0, 0, "",
        "probability-of-exceedance level: none, small (1e-1), light (1e-2), moderate (1e-3), "
        "severe (1e-5), or sigma (use sigma_mps)",
-       {"none", "small", "1e-1", "light", "1e-2", "moderate", "1e-3", "severe", "1e-5", "sigma"}},
+       {"none", "2e-1", "small", "1e-1", "light", "1e-2", "moderate", "1e-3", "1e-4", "severe", "1e-5",
+        "1e-6", "sigma"}},
       {"atmosphere.turbulence.sigma_mps", T::Float, "0", 0, 50, "m/s", "explicit intensity when level is sigma"},
       {"atmosphere.turbulence.rates", T::Bool, "true", 0, 0, "", "also generate the angular-rate terms p, q, r"},
       {"atmosphere.turbulence.seed", T::Seed, "", 0, 0, "", "seed of the turbulence field"},
+      {"atmosphere.turbulence.receiver_span_m", T::Float, "9.144", 0.5, 100, "m",
+       "span b of the receivers in the p, q, r terms (F-16: 30 ft, Stevens & Lewis)"},
+      {"atmosphere.turbulence.lane_spacing_m", T::Float, "40", 1, 1e5, "m",
+       "lateral spacing of independent turbulence lanes (points this far apart in y are uncorrelated)"},
+      {"atmosphere.turbulence.grid_m", T::Float, "0.25", 0.01, 10, "m",
+       "along-track grid of the frozen turbulence field (linear interpolation between points)"},
       {"atmosphere.gust", T::Section, "", 0, 0, "", "1-cosine discrete gust"},
       {"atmosphere.gust.enabled", T::Bool, "false", 0, 0, "", ""},
       {"atmosphere.gust.start_s", T::Float, "100", 0, 1e6, "s", "time the gust front reaches the tanker"},
@@ -24,6 +31,10 @@ std::vector<Param> atmosphere_section() {
       {"atmosphere.wake", T::Section, "", 0, 0, "", "tanker wake: horseshoe vortex pair, Burnham-Hallock core"},
       {"atmosphere.wake.enabled", T::Bool, "true", 0, 0, "", ""},
       {"atmosphere.wake.scale", T::Float, "0.3", 0, 10, "", "factor on the induced velocity (the authors used 0.3)"},
+      {"atmosphere.wake.min_core_m", T::Float, "0.5", 0.01, 100, "m",
+       "lower bound of the Burnham-Hallock core radius (bound vortex, young wake)"},
+      {"atmosphere.wake.origin_m", T::Vec3, "[0, 0, 0]", -200, 200, "m",
+       "centre of the bound vortex from the tanker reference point, tanker axes"},
   };
 }
 
