@@ -1,0 +1,398 @@
+// Multi-link hose-drogue model: equations in hose_model.h.
+#include "hose_model.h"
+
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "aar/physics/bow_wave.h"
+
+namespace aar::tanker {
+
+using Eigen::Vector3d;
+
+double skin_friction_coefficient(double re) {
+  if (re <= 1e4) return 4.6409 * std::pow(re, -0.667);
+  if (re <= 1e10) return 0.0464 * std::pow(re, -0.1667);
+  return 0.001;
+}
+
+double normal_drag_coefficient(double re) {
+  if (re <= 1.0) return 10.0 * std::pow(re, -0.801);
+  if (re <= 180.0) return 10.0 * std::pow(re, -0.408);
+  if (re <= 4e5) return 1.2;
+  if (re <= 4e6) return 0.002128 * std::pow(re, 0.352);
+  return 0.45;
+}
+
+void HoseParams::validate() const {
+  auto bad = [](const std::string& what) {
+    throw std::invalid_argument("hose parameters: " + what);
+  };
+  if (links < 1 || links > 127) bad("links must be in [1, 127] (DrogueState holds 128 nodes)");
+  if (!(hose_length_m > 0)) bad("hose_length_m must be > 0");
+  if (!(line_density_kgpm > 0)) bad("hose_line_density_kgpm must be > 0");
+  if (!(hose_diameter_m > 0)) bad("hose_diameter_m must be > 0");
+  if (!(drogue_mass_kg > 0)) bad("drogue_mass_kg must be > 0");
+  if (!(drogue_radius_m > 0)) bad("drogue_radius_m must be > 0");
+  if (!(drogue_cd >= 0) || !(drogue_drag_factor >= 0) || !(hose_normal_drag_factor >= 0)) {
+    bad("drag coefficients and factors must be >= 0");
+  }
+}
+
+struct HoseModel::Work {
+  const HoseModel* model = nullptr;
+  const HoseInputs* in = nullptr;
+  SUNContext ctx = nullptr;
+  N_Vector y = nullptr;
+  SUNMatrix A = nullptr;
+  SUNLinearSolver LS = nullptr;
+  SUNNonlinearSolver NLS = nullptr;
+  void* mem = nullptr;
+  bool initialized = false;
+  std::string rhs_error;
+  // scratch for derivative() (single-threaded use)
+  std::vector<Vector3d> n, e1, e2, nd, ndd0, p, v, q, acc;
+  std::vector<double> lo, di, up, rhs, ten;
+  ~Work() {
+    if (mem) CVodeFree(&mem);
+    if (LS) SUNLinSolFree(LS);
+    if (NLS) SUNNonlinSolFree(NLS);
+    if (A) SUNMatDestroy(A);
+    if (y) N_VDestroy(y);
+    if (ctx) SUNContext_Free(&ctx);
+  }
+};
+
+namespace {
+
+int hose_rhs(sunrealtype /*t*/, N_Vector y, N_Vector ydot, void* user) {
+  auto* w = static_cast<HoseModel::Work*>(user);
+  w->model->derivative(N_VGetArrayPointer(y), N_VGetArrayPointer(ydot), *w->in);
+  const double* d = N_VGetArrayPointer(ydot);
+  for (int i = 0, n = w->model->state_size(); i < n; ++i) {
+    if (!std::isfinite(d[i])) return 1;  // recoverable: CVODE retries with a smaller step
+  }
+  return 0;
+}
+
+void check_flag(int flag, const char* call) {
+  if (flag < 0) {
+    throw std::runtime_error(std::string("hose model: CVODE ") + call + " failed (flag " +
+                             std::to_string(flag) + ": " + CVodeGetReturnFlagName(flag) + ")");
+  }
+}
+
+}  // namespace
+
+HoseModel::HoseModel(const HoseParams& params, const FlightCondition& cond,
+                     const Vector3d& mount_T, double rtol, double atol, Integrator method)
+    : p_(params), c_(cond), mount_(mount_T), n_(params.links), rtol_(rtol), atol_(atol),
+      method_(method),
+      w_(std::make_unique<Work>()) {
+  p_.validate();
+  if (!(c_.speed_mps > 0 && c_.density_kgpm3 > 0 && c_.viscosity_pas > 0)) {
+    throw std::invalid_argument("hose model: flight condition needs speed, density, viscosity > 0");
+  }
+  if (!(rtol > 0 && atol > 0)) throw std::invalid_argument("hose model: rtol, atol must be > 0");
+  l_ = p_.hose_length_m / n_;
+  m_.assign(n_, p_.line_density_kgpm * l_);
+  m_[n_ - 1] = 0.5 * p_.line_density_kgpm * l_ + p_.drogue_mass_kg;
+  Work& w = *w_;
+  w.model = this;
+  for (auto* vv : {&w.n, &w.e1, &w.e2, &w.nd, &w.ndd0, &w.q, &w.acc}) vv->resize(n_ + 1);
+  w.p.resize(n_ + 1);
+  w.v.resize(n_ + 1);
+  for (auto* vv : {&w.lo, &w.di, &w.up, &w.rhs, &w.ten}) vv->resize(n_ + 2);
+  check_flag(SUNContext_Create(nullptr, &w.ctx), "SUNContext_Create");
+  w.y = N_VNew_Serial(state_size(), w.ctx);
+  w.mem = CVodeCreate(method == Integrator::Bdf ? CV_BDF : CV_ADAMS, w.ctx);
+  if (method == Integrator::AdamsFixedPoint) {
+    w.NLS = SUNNonlinSol_FixedPoint(w.y, 0, w.ctx);
+  } else {
+    w.A = SUNDenseMatrix(state_size(), state_size(), w.ctx);
+    w.LS = SUNLinSol_Dense(w.y, w.A, w.ctx);
+  }
+  if (!w.y || !w.mem || (!w.NLS && (!w.A || !w.LS))) {
+    throw std::runtime_error("hose model: SUNDIALS allocation failed");
+  }
+  x_ = Eigen::VectorXd::Zero(state_size());
+}
+
+HoseModel::~HoseModel() = default;
+
+void HoseModel::loads(const std::vector<Vector3d>& p, const std::vector<Vector3d>& v,
+                      const std::vector<Vector3d>& n, const HoseInputs& in,
+                      std::vector<Vector3d>& q, Vector3d* bow) const {
+  // q[i], i = 1..N: load on node i.
+  const double g = p_.gravity ? c_.gravity_mps2 : 0.0;
+  for (int i = 1; i <= n_; ++i) q[i] = Vector3d(0.0, 0.0, m_[i - 1] * g);
+  const Vector3d vt(c_.speed_mps, 0.0, 0.0);
+  const size_t nw = in.wind_T.size();
+  auto wind = [&](int i) -> Vector3d {  // wind at node i (0 = mount: node 1's)
+    if (nw == 0) return Vector3d::Zero();
+    if (nw == 1) return in.wind_T[0];
+    return in.wind_T[std::max(i, 1) - 1];
+  };
+  if (p_.aerodynamics) {
+    const double rho = c_.density_kgpm3, r = 0.5 * p_.hose_diameter_m;
+    const double nu = c_.viscosity_pas / rho;
+    const double kf = rho * M_PI * r * l_, kn = rho * r * l_ * p_.hose_normal_drag_factor;
+    for (int i = 1; i <= n_; ++i) {
+      // velocity of the link's mid-point relative to the air
+      const Vector3d vr = vt + 0.5 * (v[i - 1] + v[i]) - 0.5 * (wind(i - 1) + wind(i));
+      const double vax = vr.dot(n[i]);
+      const Vector3d vn = vr - vax * n[i];
+      const double svn = vn.norm(), sax = std::abs(vax);
+      Vector3d f = Vector3d::Zero();
+      if (sax > 1e-12) {
+        f -= kf * skin_friction_coefficient(sax * p_.hose_diameter_m / nu) * sax * vax * n[i];
+      }
+      if (svn > 1e-12) {
+        f -= kn * normal_drag_coefficient(svn * p_.hose_diameter_m / nu) * svn * vn;
+      }
+      q[i] += 0.5 * f;
+      if (i > 1) q[i - 1] += 0.5 * f;
+    }
+    const Vector3d wd = in.drogue_wind_T ? *in.drogue_wind_T : wind(n_);
+    const Vector3d vr = vt + v[n_] - wd;
+    const double kd = 0.5 * rho * M_PI * p_.drogue_radius_m * p_.drogue_radius_m *
+                      p_.drogue_cd * p_.drogue_drag_factor;
+    q[n_] -= kd * vr.norm() * vr;
+  }
+  q[n_] += in.drogue_force_T;
+  Vector3d fb = Vector3d::Zero();
+  if (in.forebody_T) {
+    fb = in.bow_wave_scale * aar::physics::bow_wave_force(p[n_] - *in.forebody_T);
+    q[n_] += fb;
+  }
+  if (bow) *bow = fb;
+}
+
+void HoseModel::derivative(const double* x, double* xdot, const HoseInputs& in) const {
+  Work& w = *w_;
+  const int N = n_;
+  const double* ang = x;
+  const double* rate = x + 2 * N;
+  w.p[0] = mount_;
+  w.v[0].setZero();
+  w.acc[0].setZero();
+  for (int i = 1; i <= N; ++i) {
+    const double t1 = ang[2 * (i - 1)], t2 = ang[2 * (i - 1) + 1];
+    const double w1 = rate[2 * (i - 1)], w2 = rate[2 * (i - 1) + 1];
+    const double c1 = std::cos(t1), s1 = std::sin(t1), c2 = std::cos(t2), s2 = std::sin(t2);
+    w.n[i] = Vector3d(c1 * c2, s2, -s1 * c2);
+    w.e1[i] = Vector3d(-s1 * c2, 0.0, -c1 * c2);
+    w.e2[i] = Vector3d(-c1 * s2, c2, s1 * s2);
+    w.nd[i] = w1 * w.e1[i] + w2 * w.e2[i];
+    const double ww = w1 * w1 + w2 * w2, wx = 2.0 * w1 * w2;
+    w.ndd0[i] = Vector3d(-c1 * c2 * ww + s1 * s2 * wx, -s2 * w2 * w2, s1 * c2 * ww + c1 * s2 * wx);
+    w.p[i] = w.p[i - 1] - l_ * w.n[i];
+    w.v[i] = w.v[i - 1] - l_ * w.nd[i];
+  }
+  loads(w.p, w.v, w.n, in, w.q, nullptr);
+  // Tridiagonal system for T_1..T_N (rows i = 1..N, arrays indexed by i).
+  for (int i = 1; i <= N; ++i) {
+    const double mi = m_[i - 1];
+    double diag = -1.0 / mi;
+    double r = -l_ * w.nd[i].squaredNorm() + w.n[i].dot(w.q[i]) / mi;
+    if (i > 1) {
+      const double mp = m_[i - 2];
+      diag -= 1.0 / mp;
+      w.lo[i] = w.n[i - 1].dot(w.n[i]) / mp;
+      r -= w.n[i].dot(w.q[i - 1]) / mp;
+    } else {
+      w.lo[i] = 0.0;
+    }
+    w.up[i] = (i < N) ? w.n[i].dot(w.n[i + 1]) / mi : 0.0;
+    w.di[i] = diag;
+    w.rhs[i] = r;
+  }
+  // Thomas algorithm (the matrix is symmetric, negative definite, diagonally dominant).
+  for (int i = 2; i <= N; ++i) {
+    const double f = w.lo[i] / w.di[i - 1];
+    w.di[i] -= f * w.up[i - 1];
+    w.rhs[i] -= f * w.rhs[i - 1];
+  }
+  w.ten[N] = w.rhs[N] / w.di[N];
+  for (int i = N - 1; i >= 1; --i) w.ten[i] = (w.rhs[i] - w.up[i] * w.ten[i + 1]) / w.di[i];
+  w.ten[N + 1] = 0.0;
+  for (int i = 1; i <= N; ++i) {
+    Vector3d f = w.ten[i] * w.n[i] + w.q[i];
+    if (i < N) f -= w.ten[i + 1] * w.n[i + 1];
+    w.acc[i] = f / m_[i - 1];
+  }
+  for (int i = 1; i <= N; ++i) {
+    const Vector3d ndd = (w.acc[i - 1] - w.acc[i]) / l_ - w.ndd0[i];
+    const double c2sq = w.e1[i].squaredNorm();
+    xdot[2 * (i - 1)] = rate[2 * (i - 1)];
+    xdot[2 * (i - 1) + 1] = rate[2 * (i - 1) + 1];
+    xdot[2 * N + 2 * (i - 1)] = w.e1[i].dot(ndd) / c2sq;
+    xdot[2 * N + 2 * (i - 1) + 1] = w.e2[i].dot(ndd);
+  }
+}
+
+HoseSnapshot HoseModel::snapshot(const Eigen::VectorXd& x, const HoseInputs& in) const {
+  if (x.size() != state_size()) throw std::invalid_argument("hose model: state size mismatch");
+  Eigen::VectorXd xd(state_size());
+  derivative(x.data(), xd.data(), in);  // fills the scratch (positions, tensions)
+  const Work& w = *w_;
+  HoseSnapshot s;
+  s.p_T = w.p;
+  s.v_T = w.v;
+  s.tension_N.assign(w.ten.begin() + 1, w.ten.begin() + 1 + n_);
+  if (in.forebody_T) {
+    s.bow_wave_T = in.bow_wave_scale * aar::physics::bow_wave_force(w.p[n_] - *in.forebody_T);
+  }
+  return s;
+}
+
+Eigen::VectorXd HoseModel::equilibrium(const HoseInputs& in) const {
+  const int N = n_;
+  std::vector<Vector3d> n(N + 2, Vector3d::Zero()), p(N + 1, mount_), v(N + 1, Vector3d::Zero());
+  std::vector<Vector3d> q(N + 1);
+  HoseInputs still = in;
+  still.forebody_T.reset();
+  // Loads on node i with every link direction known except possibly n_i: evaluated by
+  // loads() with the current guesses (positions do not enter without the bow wave).
+  Vector3d tension_next = Vector3d::Zero();  // T_(i+1) n_(i+1)
+  // Initial guess: every link straight aft.
+  for (int i = 1; i <= N; ++i) n[i] = Vector3d(1, 0, 0);
+  for (int i = N; i >= 1; --i) {
+    if (i < N) n[i] = n[i + 1];
+    Vector3d prev = n[i];
+    bool ok = false;
+    for (int it = 0; it < 200; ++it) {
+      loads(p, v, n, still, q, nullptr);
+      const Vector3d f = tension_next - q[i];
+      const double fn = f.norm();
+      if (!(fn > 1e-9)) {
+        throw std::runtime_error("hose equilibrium: zero tension at link " + std::to_string(i) +
+                                 " (the loads on the hose beyond it cancel); no static solution");
+      }
+      n[i] = f / fn;
+      if ((n[i] - prev).norm() < 1e-14) {
+        ok = true;
+        break;
+      }
+      prev = n[i];
+    }
+    if (!ok) throw std::runtime_error("hose equilibrium: link " + std::to_string(i) + " did not converge");
+    loads(p, v, n, still, q, nullptr);
+    tension_next = tension_next - q[i];
+  }
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(state_size());
+  for (int i = 1; i <= N; ++i) {
+    x[2 * (i - 1)] = std::atan2(-n[i].z(), n[i].x());
+    x[2 * (i - 1) + 1] = std::asin(std::max(-1.0, std::min(1.0, n[i].y())));
+  }
+  return x;
+}
+
+void HoseModel::set_state(const Eigen::VectorXd& x, double t) {
+  if (x.size() != state_size() || !x.allFinite()) {
+    throw std::invalid_argument("hose model: set_state needs " + std::to_string(state_size()) +
+                                " finite values");
+  }
+  x_ = x;
+  t_ = t;
+  Work& w = *w_;
+  std::copy(x.data(), x.data() + state_size(), N_VGetArrayPointer(w.y));
+  if (!w.initialized) {
+    check_flag(CVodeInit(w.mem, hose_rhs, t, w.y), "CVodeInit");
+    check_flag(CVodeSStolerances(w.mem, rtol_, atol_), "CVodeSStolerances");
+    if (w.NLS) {
+      check_flag(CVodeSetNonlinearSolver(w.mem, w.NLS), "CVodeSetNonlinearSolver");
+    } else {
+      check_flag(CVodeSetLinearSolver(w.mem, w.LS, w.A), "CVodeSetLinearSolver");
+    }
+    check_flag(CVodeSetUserData(w.mem, w_.get()), "CVodeSetUserData");
+    check_flag(CVodeSetMaxNumSteps(w.mem, 20000), "CVodeSetMaxNumSteps");
+    w.initialized = true;
+  } else {
+    check_flag(CVodeReInit(w.mem, t, w.y), "CVodeReInit");
+  }
+}
+
+void HoseModel::advance(double t_end, const HoseInputs& in) {
+  Work& w = *w_;
+  if (!w.initialized) throw std::logic_error("hose model: advance() before set_state()");
+  if (!(t_end > t_)) return;
+  w.in = &in;
+  check_flag(CVodeSetStopTime(w.mem, t_end), "CVodeSetStopTime");
+  double tret = t_;
+  const int flag = CVode(w.mem, t_end, w.y, &tret, CV_NORMAL);
+  w.in = nullptr;
+  check_flag(flag, "CVode");
+  const double* y = N_VGetArrayPointer(w.y);
+  for (int i = 0; i < state_size(); ++i) {
+    if (!std::isfinite(y[i])) throw std::runtime_error("hose model: state became non-finite");
+    x_[i] = y[i];
+  }
+  t_ = tret;
+}
+
+std::vector<Vector3d> HoseModel::positions(const Eigen::VectorXd& x) const {
+  std::vector<Vector3d> p(n_ + 1);
+  p[0] = mount_;
+  for (int i = 1; i <= n_; ++i) {
+    const double t1 = x[2 * (i - 1)], t2 = x[2 * (i - 1) + 1];
+    p[i] = p[i - 1] - l_ * Vector3d(std::cos(t1) * std::cos(t2), std::sin(t2),
+                                    -std::sin(t1) * std::cos(t2));
+  }
+  return p;
+}
+
+double HoseModel::chord_angle(const Eigen::VectorXd& x) const {
+  const auto p = positions(x);
+  const Vector3d d = p[n_] - p[0];
+  return std::atan2(d.z(), std::hypot(d.x(), d.y()));
+}
+
+double HoseModel::kinetic_energy(const Eigen::VectorXd& x) const {
+  Vector3d v = Vector3d::Zero();
+  double e = 0.0;
+  for (int i = 1; i <= n_; ++i) {
+    const double t1 = x[2 * (i - 1)], t2 = x[2 * (i - 1) + 1];
+    const double w1 = x[2 * n_ + 2 * (i - 1)], w2 = x[2 * n_ + 2 * (i - 1) + 1];
+    const double c1 = std::cos(t1), s1 = std::sin(t1), c2 = std::cos(t2), s2 = std::sin(t2);
+    const Vector3d nd = w1 * Vector3d(-s1 * c2, 0.0, -c1 * c2) + w2 * Vector3d(-c1 * s2, c2, s1 * s2);
+    v -= l_ * nd;
+    e += 0.5 * m_[i - 1] * v.squaredNorm();
+  }
+  return e;
+}
+
+double HoseModel::potential_energy(const Eigen::VectorXd& x) const {
+  const auto p = positions(x);
+  double e = 0.0;
+  for (int i = 1; i <= n_; ++i) e -= m_[i - 1] * c_.gravity_mps2 * p[i].z();
+  return e;
+}
+
+long HoseModel::rhs_evaluations() const {
+  long n = 0;
+  if (w_->initialized) CVodeGetNumRhsEvals(w_->mem, &n);
+  return n;
+}
+
+long HoseModel::internal_steps() const {
+  long n = 0;
+  if (w_->initialized) CVodeGetNumSteps(w_->mem, &n);
+  return n;
+}
+
+long HoseModel::jacobian_evaluations() const {
+  long n = 0;
+  if (w_->initialized && w_->LS) CVodeGetNumJacEvals(w_->mem, &n);
+  return n;
+}
+
+}  // namespace aar::tanker
