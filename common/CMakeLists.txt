@@ -18,3 +18,7 @@ target_link_libraries(aar_common PUBLIC aar_idl aar_physics fastrtps fastcdr spd
   yaml-cpp nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_definitions(aar_common PRIVATE
   AAR_DEFAULT_QOS_DIR="${CMAKE_SOURCE_DIR}/deploy/qos")
+
+add_executable(aar_scenario tools/scenario_main.cpp)
+set_target_properties(aar_scenario PROPERTIES OUTPUT_NAME aar-scenario)
+target_link_libraries(aar_scenario PRIVATE aar_common)

@@ -158,7 +158,7 @@ class Validator {
       const std::string key = leaf_of(p.path);
       const std::string apath = join_path(actual, key);
       if (!map[key]) {
-        if (p.type == Type::Seed) {
+        if (p.type == Type::Seed && p.default_value.empty()) {
           map[key] = derive_seed(master, apath);
         } else if (p.type == Type::Section) {
           if (p.optional) continue;

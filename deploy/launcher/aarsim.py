@@ -1,0 +1,128 @@
+#!/usr/bin/python3
+"""aarsim launcher: run a scenario, run a campaign, check a scenario, benchmarks.
+
+Called by deploy/aar (which sets up and builds first). Uses only Debian's Python and
+its python3-matplotlib / python3-numpy for the plots.
+"""
+import argparse
+import datetime
+import json
+import os
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+import federation  # noqa: E402
+import results  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[2]
+DEFAULT_SCENARIO = ROOT / "deploy" / "scenarios" / "default.yaml"
+
+
+def stamp():
+    return datetime.datetime.now().strftime("%Y%m%d-%H%M%S")
+
+
+def run_one(build, scenario, out_dir=None, domain=None, quiet=False, plots=True, debug=False):
+    """Runs one federation; returns (exit code, run dir, summary or None)."""
+    scenario = Path(scenario)
+    try:
+        info = federation.check_scenario(build, scenario)
+    except federation.ScenarioInvalid as e:
+        print(f"aar run: {e}\naar run: nothing was started.", file=sys.stderr)
+        return 2, None, None
+    run_dir = Path(out_dir) if out_dir else ROOT / "results" / f"{info['name']}-{stamp()}"
+    run_dir.mkdir(parents=True, exist_ok=True)
+    eff = run_dir / "scenario.yaml"
+    info = federation.check_scenario(build, scenario, effective=eff)
+    if domain is not None:
+        info["domain"] = domain
+    if not quiet:
+        print(f"aar run: scenario '{info['name']}' ({scenario}), seed {info['seed']}, "
+              f"{info['end_step']} steps of {info['dt_s']} s, {len(info['roster'])} processes on DDS domain "
+              f"{info['domain']}\naar run: run folder {run_dir}", file=sys.stderr)
+    fed = federation.Federation(build, eff, run_dir, info, domain=domain, show_progress=not quiet, debug=debug)
+    try:
+        fed.start()
+        codes = fed.wait()
+    except KeyboardInterrupt:
+        fed.kill()
+        print("\naar run: interrupted; processes stopped", file=sys.stderr)
+        return 130, run_dir, None
+    (run_dir / "exit_codes.json").write_text(json.dumps(codes, indent=1) + "\n")
+    failure = fed.first_failure(codes)
+    summary = None
+    try:
+        summary = results.write_summary(run_dir, info, fed.master_summary, codes, failure)
+    except Exception as e:  # a failed run may have no events: still report the failure
+        print(f"aar run: could not write summary.json: {e}", file=sys.stderr)
+    if failure:
+        name, code, why = failure
+        print(f"aar run: FAILED: {name} exited {code} ({federation.EXIT_CODES.get(code, 'signal')}): {why}",
+              file=sys.stderr)
+        f, tail = fed.log_tail(name)
+        if f:
+            print(f"aar run: last lines of {f}:", file=sys.stderr)
+            for line in tail:
+                print("    " + line, file=sys.stderr)
+        return (code if code and code > 0 else 1), run_dir, summary
+    if plots and summary and summary.get("attempts") is not None:
+        try:
+            results.write_timeseries_and_plots(run_dir, info)
+        except Exception as e:
+            print(f"aar run: plots failed: {e}", file=sys.stderr)
+    if not quiet and summary:
+        print(results.attempts_table(summary), file=sys.stderr)
+        ms = fed.master_summary or {}
+        print(f"aar run: done in {fed.wall:.1f} s wall "
+              f"(simulated {ms.get('sim_time_s', 0):.1f} s, real-time factor {ms.get('real_time_factor', 0):.1f}); "
+              f"results in {run_dir}", file=sys.stderr)
+    return 0, run_dir, summary
+
+
+def main():
+    ap = argparse.ArgumentParser(prog="deploy/aar")
+    ap.add_argument("--build", default=str(ROOT / "build"))
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    r = sub.add_parser("run", help="run a scenario")
+    r.add_argument("scenario", nargs="?", default=str(DEFAULT_SCENARIO))
+    r.add_argument("--out", help="run folder (default results/<name>-<time>)")
+    r.add_argument("--domain", type=int, help="DDS domain id (overrides the scenario)")
+    r.add_argument("--quiet", action="store_true")
+    r.add_argument("--no-plots", action="store_true")
+    r.add_argument("--debug", action="store_true", help="stretch deadlines (breakpoints)")
+    c = sub.add_parser("campaign", help="Monte Carlo campaign")
+    c.add_argument("campaign", nargs="?", default=str(ROOT / "deploy" / "campaigns" / "table2.yaml"))
+    c.add_argument("--out")
+    c.add_argument("--jobs", type=int, default=max(1, (os.cpu_count() or 2)))
+    c.add_argument("--domain-base", type=int, default=100)
+    k = sub.add_parser("check", help="validate a scenario")
+    k.add_argument("scenario")
+    b = sub.add_parser("bench", help="benchmarks")
+    b.add_argument("what", choices=["lockstep"])
+    b.add_argument("--steps", type=int, default=3000)
+    a = ap.parse_args()
+
+    if a.cmd == "run":
+        code, run_dir, summary = run_one(a.build, a.scenario, a.out, a.domain, a.quiet, not a.no_plots, a.debug)
+        sys.exit(code)
+    if a.cmd == "check":
+        try:
+            info = federation.check_scenario(a.build, a.scenario)
+        except federation.ScenarioInvalid as e:
+            print(e, file=sys.stderr)
+            sys.exit(2)
+        print(f"{a.scenario}: valid; {len(info['roster'])} participants: "
+              + ", ".join(e["name"] for e in info["roster"]))
+        sys.exit(0)
+    if a.cmd == "campaign":
+        import campaign
+        sys.exit(campaign.run_campaign(a.build, a.campaign, a.out, a.jobs, a.domain_base, run_one))
+    if a.cmd == "bench":
+        import bench
+        sys.exit(bench.lockstep(a.build, a.steps))
+
+
+if __name__ == "__main__":
+    main()
