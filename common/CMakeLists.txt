@@ -22,3 +22,7 @@ target_compile_definitions(aar_common PRIVATE
 add_executable(aar_scenario tools/scenario_main.cpp)
 set_target_properties(aar_scenario PROPERTIES OUTPUT_NAME aar-scenario)
 target_link_libraries(aar_scenario PRIVATE aar_common)
+
+add_executable(aar_bench_barrier tools/bench_barrier.cpp)
+set_target_properties(aar_bench_barrier PROPERTIES OUTPUT_NAME aar-bench-barrier)
+target_link_libraries(aar_bench_barrier PRIVATE aar_common)

@@ -37,8 +37,9 @@ std::vector<Param> participants_section() {
       {"participants[].host", T::String, "local", 0, 0, "", "host the participant runs on"},
       {"participants[].test", T::Section, "", 0, 0, "", "behaviour of a scripted test participant", {}, true},
       {"participants[].test.mode", T::String, "counter", 0, 0, "",
-       "counter: value(k+1) = value(k) + 1 + sum of the others' values at k mod 1000003",
-       {"counter", "sum"}},
+       "counter: value(k+1) = value(k) + 1 + sum of the others' values at k mod 1000003; sum: "
+       "(own + others + index) mod 1000003; idle: no data topics (barrier benchmarks)",
+       {"counter", "sum", "idle"}},
       {"participants[].test.initial", T::Int, "0", -1e9, 1e9, "", "value stamped 0"},
       {"participants[].test.hang_at_step", T::Int, "-1", -1, 1e9, "", "stop answering (alive, hung) at this step; -1 never"},
       {"participants[].test.fail_at_step", T::Int, "-1", -1, 1e9, "", "report an error at this step; -1 never"},

@@ -1,4 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
+<!-- UDP only: no shared-memory transport and no data-sharing, so every sample crosses
+     the network (hosts, network namespaces, containers without shared IPC). -->
 <!-- aarsim QoS profiles (README.md, "Protocol"). Every participant of a run loads the
      same file; names are fixed: aar_participant, aar_data_*, aar_control_*, aar_done_*.
      Liveliness: participant lease 2 s (Fast DDS default is 20 s), and StepDone writers
@@ -39,6 +41,7 @@
       <qos>
         <reliability><kind>RELIABLE</kind><max_blocking_time><sec>1</sec></max_blocking_time></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
       <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod></times>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
@@ -54,6 +57,7 @@
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_reader>
@@ -67,6 +71,7 @@
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
       <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod></times>
     </data_writer>
@@ -78,6 +83,7 @@
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
     </data_reader>
 
@@ -94,6 +100,7 @@
           <kind>MANUAL_BY_TOPIC</kind>
           <lease_duration><sec>1</sec><nanosec>0</nanosec></lease_duration>
         </liveliness>
+        <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
       <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod></times>
     </data_writer>
@@ -109,6 +116,7 @@
           <kind>MANUAL_BY_TOPIC</kind>
           <lease_duration><sec>1</sec><nanosec>0</nanosec></lease_duration>
         </liveliness>
+        <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
     </data_reader>
   </profiles>

@@ -41,6 +41,7 @@ void TestParticipantNode::configure(NodeContext& ctx) {
     work_us_ = sc.get<int64_t>(base + ".work_us");
     rng_.seed(sc.get<uint64_t>(base + ".seed"));
   }
+  if (mode_ == "idle") return;  // barrier only: no data topics (benchmarks)
   in_ = &ctx.input<msg::TestSignal>();
   out_ = &ctx.output<msg::TestSignal>();
   for (const auto& e : sc.roster())
@@ -49,6 +50,7 @@ void TestParticipantNode::configure(NodeContext& ctx) {
 }
 
 void TestParticipantNode::initialize(NodeContext& ctx) {
+  if (!out_) return;
   msg::TestSignal s;
   s.participant(ctx.self().index);
   s.value(value_);
@@ -68,6 +70,7 @@ void TestParticipantNode::step(NodeContext& ctx, const StepInfo& s) {
     while (true) std::this_thread::sleep_for(std::chrono::seconds(1));
   }
   if (static_cast<int64_t>(s.k) == fail_at_) throw std::runtime_error("scripted failure at step " + std::to_string(s.k));
+  if (!out_) return;
   int64_t others = 0;
   for (const auto* in : in_->all_at(s.k)) {
     if (in->participant() == ctx.self().index) continue;

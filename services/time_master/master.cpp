@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <csignal>
+#include <algorithm>
 #include <set>
 #include <thread>
 
@@ -223,6 +224,7 @@ int TimeMaster::run() {
         ++regrants_;
       }
     }
+    if (k >= 0) step_us_.push_back(static_cast<float>(seconds_since(t_step) * 1e6));
     if (seconds_since(last_progress) >= progress_every) {
       last_progress = Clock::now();
       const double wall = seconds_since(t_run);
@@ -237,6 +239,12 @@ int TimeMaster::run() {
   log_->info("summary: {} steps, simulated {:.3f} s, wall {:.3f} s, {:.1f} steps/s, real-time factor {:.2f}, "
              "{} re-grants",
              end, end * sc_.dt(), wall, end / wall, end * sc_.dt() / wall, regrants_);
+  if (!step_us_.empty()) {
+    std::sort(step_us_.begin(), step_us_.end());
+    log_->info("step times: median {:.1f} us, p99 {:.1f} us, max {:.1f} us over {} steps",
+               step_us_[step_us_.size() / 2], step_us_[static_cast<size_t>(step_us_.size() * 0.99)],
+               step_us_.back(), step_us_.size());
+  }
   // Wait until every participant has left (so STOP reached them), at most 5 s.
   auto t_stop = Clock::now();
   while (seconds_since(t_stop) < 5.0) {

@@ -8,6 +8,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "aar/dds.h"
 #include "aar/scenario.h"
@@ -53,6 +54,7 @@ class TimeMaster {
   uint32_t current_step_ = 0;
   bool stopping_ = false;
   uint64_t regrants_ = 0;
+  std::vector<float> step_us_;  // wall time per granted step
   std::chrono::steady_clock::time_point last_publish_;
 };
 

@@ -1,4 +1,4 @@
-add_executable(aar_foundation_tests test_lockstep.cpp test_scenario.cpp)
+add_executable(aar_foundation_tests test_lockstep.cpp test_scenario.cpp test_netns.cpp)
 target_link_libraries(aar_foundation_tests PRIVATE aar_common aar_test_participant_node GTest::gtest_main)
 target_include_directories(aar_foundation_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(aar_foundation_tests PRIVATE AAR_TEST_BIN_DIR="${CMAKE_BINARY_DIR}/bin"

@@ -16,7 +16,7 @@ struct TopicTraits;
     using PubSub = msg::Type##PubSubType;                                       \
     static constexpr const char* name = topic_name;                             \
     static constexpr const char* type_name = "aar::msg::" #Type;                \
-    static uint32_t key(const msg::Type& s) { return static_cast<uint32_t>(key_expr); } \
+    static uint32_t key([[maybe_unused]] const msg::Type& s) { return static_cast<uint32_t>(key_expr); } \
   };
 
 AAR_TOPIC(Join, "aar/Join", s.participant())
