@@ -1,0 +1,264 @@
+#include "node.h"
+
+#include <aar/physics/isa.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace aar::atmosphere {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kChordDeg = 20.5;  // paper Table 1: equilibrium hose angle
+
+Eigen::Vector3d v3(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
+Eigen::Vector3d v3(const msg::Vec3& a) { return {a.x(), a.y(), a.z()}; }
+msg::Vec3 m3(const Eigen::Vector3d& a) {
+  msg::Vec3 v;
+  v.x(a.x());
+  v.y(a.y());
+  v.z(a.z());
+  return v;
+}
+
+std::string fmt3(const Eigen::Vector3d& p) {
+  std::ostringstream s;
+  s << "(" << p.x() << ", " << p.y() << ", " << p.z() << ")";
+  return s.str();
+}
+
+std::string where(const char* topic, uint16_t id, uint32_t k) {
+  return std::string(topic) + " body id " + std::to_string(id) + " stamped " + std::to_string(k);
+}
+
+// Throws InputError unless p is a finite position within the model's range.
+void check_position(const Eigen::Vector3d& p, const char* field, const char* topic, uint16_t id,
+                    uint32_t k) {
+  if (!p.allFinite())
+    throw InputError(where(topic, id, k) + ": " + field + " " + fmt3(p) +
+                     " is not finite; the writer of " + topic + " produced NaN/Inf (check its model)");
+  if (p.cwiseAbs().maxCoeff() > 1e7 || -p.z() < -500.0 || -p.z() > 20000.0)
+    throw InputError(where(topic, id, k) + ": " + field + " " + fmt3(p) +
+                     " m is absurd (|coordinate| > 1e7 m or altitude outside [-500, 20000] m)");
+}
+
+void check_velocity(const Eigen::Vector3d& v, const char* field, const char* topic, uint16_t id,
+                    uint32_t k) {
+  if (!v.allFinite() || v.cwiseAbs().maxCoeff() > 1e4)
+    throw InputError(where(topic, id, k) + ": " + field + " " + fmt3(v) +
+                     " m/s is not finite or absurd (> 1e4 m/s)");
+}
+
+}  // namespace
+
+AtmosphereConfig config_from_scenario(const Scenario& sc) {
+  AtmosphereConfig c;
+  c.prevailing_ned = v3(sc.vec3("atmosphere.prevailing_wind_ned_mps"));
+  const std::string level = sc.get<std::string>("atmosphere.turbulence.level");
+  try {
+    c.level = parse_level(level);
+  } catch (const std::invalid_argument& e) {
+    throw ScenarioError(sc.origin() + ": key 'atmosphere.turbulence.level': " + e.what());
+  }
+  c.sigma_mps = sc.get<double>("atmosphere.turbulence.sigma_mps");
+  c.rates = sc.get<bool>("atmosphere.turbulence.rates");
+  c.seed = sc.get<uint64_t>("atmosphere.turbulence.seed");
+  c.receiver_span_m = sc.get<double>("atmosphere.turbulence.receiver_span_m");
+  c.lane_spacing_m = sc.get<double>("atmosphere.turbulence.lane_spacing_m");
+  c.grid_m = sc.get<double>("atmosphere.turbulence.grid_m");
+  c.turbulence_altitude_m = sc.get<double>("tanker.altitude_m");
+  c.tanker_x0_m = 0.0;
+  c.tanker_speed_mps = sc.get<double>("tanker.speed_mps");
+  c.gust.enabled = sc.get<bool>("atmosphere.gust.enabled");
+  c.gust.start_s = sc.get<double>("atmosphere.gust.start_s");
+  c.gust.length_m = v3(sc.vec3("atmosphere.gust.length_m"));
+  c.gust.amplitude_mps = v3(sc.vec3("atmosphere.gust.amplitude_mps"));
+  c.wake.enabled = sc.get<bool>("atmosphere.wake.enabled");
+  c.wake.scale = sc.get<double>("atmosphere.wake.scale");
+  c.wake.min_core_m = sc.get<double>("atmosphere.wake.min_core_m");
+  c.wake.origin_T = v3(sc.vec3("atmosphere.wake.origin_m"));
+  return c;
+}
+
+Eigen::Vector3d nominal_tanker(const Scenario& sc) {
+  return {0.0, 0.0, -sc.get<double>("tanker.altitude_m")};
+}
+
+Eigen::Vector3d nominal_drogue(const Scenario& sc, uint16_t drogue_id) {
+  const std::string base = "tanker.drogues[" + std::to_string(sc.drogue_index(drogue_id)) + "]";
+  const double len = sc.get<double>(base + ".hose_length_m");
+  const double a = kChordDeg * kPi / 180.0;
+  return nominal_tanker(sc) + v3(sc.vec3(base + ".mount_m")) +
+         len * Eigen::Vector3d(-std::cos(a), 0.0, std::sin(a));
+}
+
+Eigen::Vector3d nominal_receiver(const Scenario& sc, uint16_t receiver_id) {
+  const std::string base = "receivers[" + std::to_string(sc.receiver_index(receiver_id)) + "]";
+  const auto drogue = static_cast<uint16_t>(sc.get<int>(base + ".drogue"));
+  return nominal_drogue(sc, drogue) + v3(sc.vec3(base + ".start_d_m")) -
+         v3(sc.vec3(base + ".probe_b_m"));
+}
+
+void AtmosphereNode::configure(NodeContext& ctx) {
+  const Scenario& sc = ctx.scenario();
+  model_ = std::make_unique<AtmosphereModel>(config_from_scenario(sc));
+  drogue_ids_ = sc.drogue_ids();
+  receiver_ids_ = sc.receiver_ids();
+  nominal_tanker_.p_ned = nominal_tanker(sc);
+  nominal_tanker_.airspeed = sc.get<double>("tanker.speed_mps");
+  nominal_tanker_.mass = sc.get<double>("tanker.mass_kg");
+  nominal_tanker_.span = sc.get<double>("tanker.span_m");
+  tanker_in_ = &ctx.input<msg::TankerState>();
+  tanker_in_->expect(1);
+  drogue_in_ = &ctx.input<msg::DrogueState>();
+  for (auto id : drogue_ids_) drogue_in_->expect(id);
+  receiver_in_ = &ctx.input<msg::ReceiverState>();
+  for (auto id : receiver_ids_) receiver_in_->expect(id);
+  out_ = &ctx.output<msg::WindSample>();
+  ctx.log().info("atmosphere: seed atmosphere.turbulence.seed = {}; {}", model_->config().seed,
+                 model_->describe());
+  ctx.log().info("atmosphere: {} drogue(s), {} receiver(s); wake circulation at the nominal "
+                 "condition {:.2f} m^2/s",
+                 drogue_ids_.size(), receiver_ids_.size(), model_->circulation(nominal_tanker_));
+}
+
+msg::WindPoint AtmosphereNode::point(double t, const Eigen::Vector3d& p, const TankerPose& tk,
+                                     bool rates, const char* topic, uint16_t id, uint32_t k) {
+  PointAir a;
+  try {
+    a = model_->at(t, p, tk, rates);
+  } catch (const std::exception& e) {
+    throw InputError(where(topic, id, k) + ": cannot evaluate the air at " + fmt3(p) + ": " + e.what());
+  }
+  msg::WindPoint w;
+  w.position_ned(m3(p));
+  w.wind_ned(m3(a.wind_ned));
+  w.turb_rates(m3(a.turb_rates));
+  w.density(a.density);
+  w.temperature(a.temperature);
+  w.speed_of_sound(a.speed_of_sound);
+  return w;
+}
+
+void AtmosphereNode::initialize(NodeContext& ctx) {
+  const Scenario& sc = ctx.scenario();
+  for (auto id : drogue_ids_) {
+    msg::WindSample ws;
+    ws.kind(msg::BODY_DROGUE);
+    ws.body_id(id);
+    ws.points().push_back(point(0.0, nominal_drogue(sc, id), nominal_tanker_, false,
+                                "aar/DrogueState", id, 0));
+    out_->write(ws);
+  }
+  for (auto id : receiver_ids_) {
+    msg::WindSample ws;
+    ws.kind(msg::BODY_RECEIVER);
+    ws.body_id(id);
+    ws.points().push_back(point(0.0, nominal_receiver(sc, id), nominal_tanker_, true,
+                                "aar/ReceiverState", id, 0));
+    out_->write(ws);
+  }
+}
+
+template <class T>
+void AtmosphereNode::warn_unknown(NodeContext& ctx, const Input<T>& in, uint32_t k, const char* what) {
+  const auto& exp = in.expected();
+  for (const T* s : in.all_at(k)) {
+    const uint32_t key = TopicTraits<T>::key(*s);
+    if (std::find(exp.begin(), exp.end(), key) != exp.end()) continue;
+    if (!warned_.insert({TopicTraits<T>::name, key}).second) continue;
+    std::string known;
+    for (auto e : exp) known += (known.empty() ? "" : ", ") + std::to_string(e);
+    ctx.log().warn("ignored {} for unknown {} id {} (first at stamp {}): the scenario's {} ids are "
+                   "[{}]; check the writer's vehicle id or add the body to the scenario",
+                   TopicTraits<T>::name, what, key, k, what, known);
+  }
+}
+
+void AtmosphereNode::step(NodeContext& ctx, const StepInfo& s) {
+  warn_unknown(ctx, *tanker_in_, s.k, "tanker");
+  warn_unknown(ctx, *drogue_in_, s.k, "drogue");
+  warn_unknown(ctx, *receiver_in_, s.k, "receiver");
+
+  const double dt = s.dt, t1 = s.t + dt;  // outputs describe t_{k+1}
+  const msg::TankerState& ts = tanker_in_->at(1, s.k);
+  const char* tt = "aar/TankerState";
+  const Eigen::Vector3d vt = v3(ts.velocity_ned());
+  check_position(v3(ts.position_ned()), "position_ned", tt, 1, s.k);
+  check_velocity(vt, "velocity_ned", tt, 1, s.k);
+  if (!(ts.airspeed() > 1.0 && ts.airspeed() < 1e4) || !(ts.mass() > 0 && ts.mass() < 1e7) ||
+      !(ts.span() > 0 && ts.span() < 1e3))
+    throw InputError(where(tt, 1, s.k) + ": airspeed " + std::to_string(ts.airspeed()) + " m/s, mass " +
+                     std::to_string(ts.mass()) + " kg, span " + std::to_string(ts.span()) +
+                     " m: each must be positive and finite (the wake needs them)");
+  TankerPose tk;
+  tk.p_ned = v3(ts.position_ned()) + vt * dt;
+  tk.airspeed = ts.airspeed();
+  tk.mass = ts.mass();
+  tk.span = ts.span();
+  try {
+    last_gamma_ = model_->circulation(tk);
+  } catch (const std::exception& e) {
+    throw InputError(where(tt, 1, s.k) + ": " + e.what());
+  }
+
+  const char* dtp = "aar/DrogueState";
+  for (auto id : drogue_ids_) {
+    const msg::DrogueState& ds = drogue_in_->at(id, s.k);
+    const Eigen::Vector3d p = v3(ds.position_ned()), v = v3(ds.velocity_ned());
+    check_position(p, "position_ned", dtp, id, s.k);
+    check_velocity(v, "velocity_ned", dtp, id, s.k);
+    if (ds.hose_nodes_ned().size() > 127)
+      throw InputError(where(dtp, id, s.k) + ": " + std::to_string(ds.hose_nodes_ned().size()) +
+                       " hose nodes; a WindSample holds at most 127 (plus the drogue centre)");
+    msg::WindSample ws;
+    ws.kind(msg::BODY_DROGUE);
+    ws.body_id(id);
+    ws.points().reserve(1 + ds.hose_nodes_ned().size());
+    ws.points().push_back(point(t1, p + v * dt, tk, false, dtp, id, s.k));
+    for (const auto& n : ds.hose_nodes_ned()) {
+      const Eigen::Vector3d pn = v3(n);
+      check_position(pn, "hose_nodes_ned[]", dtp, id, s.k);
+      ws.points().push_back(point(t1, pn + vt * dt, tk, false, dtp, id, s.k));
+    }
+    out_->write(ws);
+  }
+
+  const char* rtp = "aar/ReceiverState";
+  for (auto id : receiver_ids_) {
+    const msg::ReceiverState& rs = receiver_in_->at(id, s.k);
+    const Eigen::Vector3d p = v3(rs.position_ned()), v = v3(rs.velocity_ned());
+    check_position(p, "position_ned", rtp, id, s.k);
+    check_velocity(v, "velocity_ned", rtp, id, s.k);
+    msg::WindSample ws;
+    ws.kind(msg::BODY_RECEIVER);
+    ws.body_id(id);
+    ws.points().push_back(point(t1, p + v * dt, tk, true, rtp, id, s.k));
+    out_->write(ws);
+  }
+  ++steps_;
+}
+
+void AtmosphereNode::finish(NodeContext& ctx, bool completed) {
+  ctx.log().info("atmosphere: finished ({}) after {} steps; {} unknown body id(s) ignored",
+                 completed ? "complete" : "aborted", steps_, warned_.size());
+  if (ctx.run_dir().empty() || !model_) return;
+  std::ofstream f(ctx.run_dir() / "atmosphere_summary.json");
+  const auto& d = model_->dryden();
+  const auto& c = model_->config();
+  f << "{\n  \"seed\": " << c.seed << ",\n  \"level\": \""
+    << ctx.scenario().get<std::string>("atmosphere.turbulence.level") << "\",\n"
+    << "  \"sigma_uvw_mps\": [" << d.sigma_u << ", " << d.sigma_v << ", " << d.sigma_w << "],\n"
+    << "  \"scale_length_uvw_m\": [" << d.L_u << ", " << d.L_v << ", " << d.L_w << "],\n"
+    << "  \"sigma_p_radps\": " << model_->sigma_p() << ",\n"
+    << "  \"wake_circulation_m2ps\": " << last_gamma_ << ",\n"
+    << "  \"wake_scale\": " << c.wake.scale << ",\n"
+    << "  \"steps\": " << steps_ << ",\n  \"completed\": " << (completed ? "true" : "false") << ",\n"
+    << "  \"unknown_bodies_ignored\": " << warned_.size() << "\n}\n";
+}
+
+}  // namespace aar::atmosphere
