@@ -38,6 +38,10 @@
 // correlation of two points fall from 1 (same eta) to 0 (one lane spacing apart or more).
 // Default lane spacing 40 m (about the KC-135 span): wing-pod drogues ~ 30 m apart see
 // mostly independent gusts, a receiver within a metre of its drogue's track the same.
+// (The lanes are fixed in the air mass, so the lateral correlation of two points depends
+// on where they sit between lanes, not only on their separation: a documented
+// simplification of isotropic turbulence, whose lateral correlation over a few metres is
+// ~1 for L = 533 m anyway.)
 //
 // Randomness: every lane has its own std::mt19937_64, seeded by SplitMix64 of (seed, lane
 // index); normals by Box-Muller from 53-bit uniforms (no std::normal_distribution, whose
