@@ -1,0 +1,159 @@
+// Probe-position autopilot on the nonlinear F-16 (120 m/s, 3000 m ISA, xcg 0.35).
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <cstdio>
+
+#include "aar/physics/isa.h"
+#include "f16_receiver.h"
+#include "riccati.h"
+
+using namespace aar::receiver;
+
+namespace {
+
+F16ReceiverConfig paper_condition(Maneuverability cls) {
+  F16ReceiverConfig c;
+  const auto isa = aar::physics::isa(3000.0);
+  c.air = {isa.density, isa.speed_of_sound};
+  c.speed_mps = 120.0;
+  c.altitude_m = 3000.0;
+  c.start_probe_ned = {0.0, 0.0, -3000.0};
+  c.autopilot.cls = cls;
+  return c;
+}
+
+ReceiverInputs still_air(const F16ReceiverConfig& c) {
+  ReceiverInputs in;
+  in.density = c.air.density;
+  in.speed_of_sound = c.air.speed_of_sound;
+  return in;
+}
+
+struct StepFigures {
+  double rise = -1, overshoot = 0, settle = 0, cross = 0;
+};
+
+// 1 m step of the probe reference at t = 1 s in axis 1 (east) or 2 (up, NED -1), the
+// reference moving north at 120 m/s (the tanker). Rise 10-90 %, settling to +-5 %.
+StepFigures step_response(Maneuverability cls, int axis, double t_end = 16.0) {
+  const F16ReceiverConfig c = paper_condition(cls);
+  F16Receiver r(c);
+  ReceiverInputs in = still_air(c);
+  const double dt = 0.01, sgn = axis == 2 ? -1.0 : 1.0;
+  const Eigen::Vector3d p0 = c.start_probe_ned;
+  double t10 = -1, t90 = -1;
+  StepFigures f;
+  const int n = static_cast<int>(t_end / dt);
+  for (int k = 0; k < n; ++k) {
+    const double t = k * dt;
+    in.target_vel_ned = {120.0, 0.0, 0.0};
+    in.target_ned = p0 + Eigen::Vector3d(120.0 * t, 0.0, 0.0);
+    if (t >= 1.0) in.target_ned[axis] += sgn;
+    r.step(in, dt);
+    const auto o = r.outputs();
+    const double tt = t + dt;
+    const double y = sgn * (o.probe_ned[axis] - p0[axis]);
+    if (tt <= 1.0) continue;
+    if (t10 < 0 && y >= 0.1) t10 = tt;
+    if (t90 < 0 && y >= 0.9) t90 = tt;
+    f.overshoot = std::max(f.overshoot, y - 1.0);
+    if (std::abs(y - 1.0) > 0.05) f.settle = tt - 1.0;
+    f.cross = std::max(f.cross, std::abs(o.probe_ned[3 - axis] - p0[3 - axis]));
+  }
+  f.rise = (t10 > 0 && t90 > 0) ? t90 - t10 : 1e9;
+  return f;
+}
+
+}  // namespace
+
+// Closed forms: scalar x' = a x + u, q, r: P = r (a + sqrt(a^2 + q/r)); double integrator
+// with Q = I, R = 1: P = [[sqrt 3, 1], [1, sqrt 3]] (Anderson & Moore).
+TEST(Riccati, MatchesClosedForms) {
+  Eigen::MatrixXd A(1, 1), B(1, 1), Q(1, 1), R(1, 1);
+  A << 0.7;
+  B << 1;
+  Q << 2;
+  R << 0.5;
+  EXPECT_NEAR(solve_care(A, B, Q, R)(0, 0), 0.5 * (0.7 + std::sqrt(0.49 + 4.0)), 1e-12);
+  Eigen::MatrixXd A2(2, 2), B2(2, 1);
+  A2 << 0, 1, 0, 0;
+  B2 << 0, 1;
+  const Eigen::MatrixXd P = solve_care(A2, B2, Eigen::MatrixXd::Identity(2, 2), Eigen::MatrixXd::Identity(1, 1));
+  EXPECT_NEAR(P(0, 0), std::sqrt(3.0), 1e-12);
+  EXPECT_NEAR(P(0, 1), 1.0, 1e-12);
+  EXPECT_NEAR(P(1, 1), std::sqrt(3.0), 1e-12);
+}
+
+TEST(Riccati, RandomUnstableSystemsGiveStabilisingSolutions) {
+  std::srand(7);
+  for (int trial = 0; trial < 5; ++trial) {
+    const int n = 6, m = 2;
+    const Eigen::MatrixXd A = Eigen::MatrixXd::Random(n, n) * 2.0;
+    const Eigen::MatrixXd B = Eigen::MatrixXd::Random(n, m);
+    const Eigen::MatrixXd Q = Eigen::MatrixXd::Identity(n, n);
+    const Eigen::MatrixXd R = Eigen::MatrixXd::Identity(m, m) * 0.3;
+    const Eigen::MatrixXd P = solve_care(A, B, Q, R);
+    EXPECT_LT(care_residual(A, B, Q, R, P), 1e-9 * (1 + P.norm()));
+    const Eigen::MatrixXd K = R.inverse() * B.transpose() * P;
+    EXPECT_LT((A - B * K).eigenvalues().real().maxCoeff(), 0.0);
+    EXPECT_LT((P - P.transpose()).norm(), 1e-10 * P.norm());
+  }
+}
+
+TEST(Riccati, UncontrollableUnstableModeIsRefused) {
+  Eigen::MatrixXd A(2, 2), B(2, 1);
+  A << 1, 0, 0, -1;
+  B << 0, 1;
+  EXPECT_THROW(solve_care(A, B, Eigen::MatrixXd::Identity(2, 2), Eigen::MatrixXd::Identity(1, 1)),
+               std::runtime_error);
+}
+
+TEST(Autopilot, LinearDesignIsStable) {
+  for (auto cls : {Maneuverability::High, Maneuverability::Low}) {
+    F16Receiver r(paper_condition(cls));
+    EXPECT_LT(r.autopilot().closed_loop_poles_lon().real().maxCoeff(), -0.05);
+    EXPECT_LT(r.autopilot().closed_loop_poles_lat().real().maxCoeff(), -0.05);
+  }
+}
+
+// GIVEN the trimmed aircraft, controls frozen at trim, still air
+// WHEN it flies 60 s
+// THEN altitude and speed stay within small bounds (ISA at 3000 m vs the trim's air: same).
+TEST(F16Receiver, TrimmedAircraftHoldsAltitudeAndSpeedFor60s) {
+  F16ReceiverConfig c = paper_condition(Maneuverability::High);
+  c.autopilot_on = false;
+  F16Receiver r(c);
+  ReceiverInputs in = still_air(c);
+  const double h0 = -r.outputs().cg_ned.z();
+  double max_dh = 0, max_dv = 0, max_theta = 0;
+  for (int k = 0; k < 6000; ++k) {
+    r.step(in, 0.01);
+    const auto o = r.outputs();
+    max_dh = std::max(max_dh, std::abs(-o.cg_ned.z() - h0));
+    max_dv = std::max(max_dv, std::abs(o.airspeed - 120.0));
+    max_theta = std::max(max_theta, std::abs(o.euler.y() - r.trim().alpha));
+  }
+  EXPECT_LT(max_dv, 0.01);     // [m/s]
+  EXPECT_LT(max_dh, 0.3);      // [m] (measured 0.13 m)
+  EXPECT_LT(max_theta, 1e-4);  // [rad]
+}
+
+TEST(Autopilot, StepFiguresOfEachClass) {
+  for (auto cls : {Maneuverability::High, Maneuverability::Medium, Maneuverability::Low}) {
+    const ClassFigures bound = class_figures(cls);
+    const StepFigures y = step_response(cls, 1, cls == Maneuverability::Low ? 18.0 : 12.0);
+    const StepFigures z = step_response(cls, 2, cls == Maneuverability::Low ? 18.0 : 12.0);
+    std::printf("class %-6s y: rise %.2f s overshoot %.1f %% settle %.2f s (cross %.3f m) | "
+                "z: rise %.2f s overshoot %.1f %% settle %.2f s (cross %.3f m)\n",
+                to_string(cls), y.rise, 100 * y.overshoot, y.settle, y.cross, z.rise, 100 * z.overshoot,
+                z.settle, z.cross);
+    EXPECT_LT(y.rise, bound.y_rise_s) << to_string(cls);
+    EXPECT_LT(y.overshoot, bound.y_overshoot) << to_string(cls);
+    EXPECT_LT(y.settle, bound.y_settle_s) << to_string(cls);
+    EXPECT_LT(z.rise, bound.z_rise_s) << to_string(cls);
+    EXPECT_LT(z.overshoot, bound.z_overshoot) << to_string(cls);
+    EXPECT_LT(z.settle, bound.z_settle_s) << to_string(cls);
+  }
+}
