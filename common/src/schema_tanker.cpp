@@ -15,6 +15,15 @@ std::vector<Param> tanker_section() {
       {"tanker.bow_wave_scale", T::Float, "1", 0, 10, "", "factor on the bow-wave force fit"},
       {"tanker.rtol", T::Float, "1e-6", 1e-12, 1e-2, "", "CVODE relative tolerance"},
       {"tanker.atol", T::Float, "1e-8", 1e-14, 1e-2, "", "CVODE absolute tolerance"},
+      {"tanker.integrator", T::String, "adams", 0, 0, "",
+       "CVODE method: adams (Adams-Moulton, fixed-point iteration; fastest), adams_newton or bdf "
+       "(Newton iteration with the dense linear solver)",
+       {"adams", "adams_newton", "bdf"}},
+      {"tanker.max_wind_mps", T::Float, "100", 1, 1000, "m/s",
+       "a wind sample faster than this is refused as absurd (the run stops with an error)"},
+      {"tanker.hose_clearance_m", T::Float, "1.0", 0, 10, "m",
+       "a receiver forebody reference point nearer than this to any hose node means the receiver "
+       "is inside the hose: the run stops with an error (contact puts it about 2.3 m from the drogue)"},
       {"tanker.drogues", T::List, "[{id: 1}]", 0, 0, "", "hose-drogue units (one by default)"},
       {"tanker.drogues[].id", T::Int, "", 1, 999, "", "drogue id (key of DrogueState)"},
       {"tanker.drogues[].mount_m", T::Vec3, "[-10, 0, 1]", -100, 100, "m",
@@ -26,6 +35,12 @@ std::vector<Param> tanker_section() {
       {"tanker.drogues[].drogue_mass_kg", T::Float, "39.5", 0.1, 1000, "kg", "m_d"},
       {"tanker.drogues[].drogue_radius_m", T::Float, "0.35", 0.01, 5, "m", "R_dr"},
       {"tanker.drogues[].drogue_cd", T::Float, "0.81", 0.01, 5, "", "drogue drag coefficient (Table 1)"},
+      {"tanker.drogues[].drogue_drag_factor", T::Float, "0.8245", 0, 10, "",
+       "calibration k_d: effective drogue C_d = drogue_cd * k_d; 0.8245 (with hose_normal_drag_factor "
+       "0.25) gives Table 1's 20.5 deg equilibrium at 120 m/s, 3000 m; 1 = Table 1 at face value (15.4 deg)"},
+      {"tanker.drogues[].hose_normal_drag_factor", T::Float, "0.25", 0, 10, "",
+       "calibration k_n on the hose's normal (cross-flow) drag law; 0.25 brings the drogue's offsets "
+       "under a steady force to within 10 % of Table 3's 20-link values (1: the law at face value)"},
   };
 }
 

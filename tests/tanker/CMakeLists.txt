@@ -2,3 +2,15 @@
 add_executable(aar_tanker_model_tests test_pendulum.cpp test_bow_wave.cpp test_hose_model.cpp)
 target_link_libraries(aar_tanker_model_tests PRIVATE aar_tanker_model GTest::gtest_main)
 gtest_discover_tests(aar_tanker_model_tests DISCOVERY_TIMEOUT 60)
+
+# Federation test (processes: time master, aar-tanker, feeder), DDS domains 150-153.
+if(TARGET aar_tanker AND TARGET aar_time_master)
+  add_executable(aar_tanker_test_feeder feeder.cpp)
+  target_link_libraries(aar_tanker_test_feeder PRIVATE aar_common)
+  set_target_properties(aar_tanker_test_feeder PROPERTIES OUTPUT_NAME aar-tanker-test-feeder)
+  add_executable(aar_tanker_federation_tests test_federation.cpp)
+  target_link_libraries(aar_tanker_federation_tests PRIVATE GTest::gtest_main)
+  target_compile_definitions(aar_tanker_federation_tests PRIVATE AAR_TEST_BIN_DIR="${AAR_TEST_BIN_DIR}")
+  add_dependencies(aar_tanker_federation_tests aar_tanker aar_time_master aar_tanker_test_feeder)
+  gtest_discover_tests(aar_tanker_federation_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endif()

@@ -1,0 +1,248 @@
+// Tanker participant: translation between IDL samples and the hose-drogue model.
+#include "node.h"
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <stdexcept>
+
+#include "aar/physics/isa.h"
+
+namespace aar {
+
+using Eigen::Vector3d;
+
+namespace {
+
+Vector3d to_eigen(const msg::Vec3& v) { return {v.x(), v.y(), v.z()}; }
+
+msg::Vec3 to_msg(const Vector3d& v) {
+  msg::Vec3 m;
+  m.x(v.x());
+  m.y(v.y());
+  m.z(v.z());
+  return m;
+}
+
+std::string fmt3(const Vector3d& v) {
+  std::ostringstream o;
+  o.precision(6);
+  o << "[" << v.x() << ", " << v.y() << ", " << v.z() << "]";
+  return o.str();
+}
+
+tanker::Integrator integrator_from(const std::string& s) {
+  if (s == "bdf") return tanker::Integrator::Bdf;
+  if (s == "adams_newton") return tanker::Integrator::Adams;
+  return tanker::Integrator::AdamsFixedPoint;
+}
+
+}  // namespace
+
+Vector3d TankerNode::tanker_ned(double t) const { return {speed_ * t, 0.0, -altitude_}; }
+
+void TankerNode::configure(NodeContext& ctx) {
+  const Scenario& sc = ctx.scenario();
+  speed_ = sc.get<double>("tanker.speed_mps");
+  altitude_ = sc.get<double>("tanker.altitude_m");
+  mass_ = sc.get<double>("tanker.mass_kg");
+  span_ = sc.get<double>("tanker.span_m");
+  bow_wave_ = sc.get<bool>("tanker.bow_wave");
+  bow_scale_ = sc.get<double>("tanker.bow_wave_scale");
+  max_wind_ = sc.get<double>("tanker.max_wind_mps");
+  clearance_ = sc.get<double>("tanker.hose_clearance_m");
+  const double rtol = sc.get<double>("tanker.rtol"), atol = sc.get<double>("tanker.atol");
+  const auto method = integrator_from(sc.get<std::string>("tanker.integrator"));
+
+  const physics::IsaState atm = physics::isa(altitude_);
+  tanker::FlightCondition cond;
+  cond.speed_mps = speed_;
+  cond.density_kgpm3 = atm.density;
+  cond.viscosity_pas = physics::dynamic_viscosity(atm.temperature);
+  cond.gravity_mps2 = physics::kGravity;
+
+  wind_in_ = &ctx.input<msg::WindSample>();
+  receiver_in_ = &ctx.input<msg::ReceiverState>();
+  tanker_out_ = &ctx.output<msg::TankerState>();
+  drogue_out_ = &ctx.output<msg::DrogueState>();
+
+  for (uint16_t id : sc.drogue_ids()) {
+    const std::string k = "tanker.drogues[" + std::to_string(sc.drogue_index(id)) + "].";
+    tanker::HoseParams p;
+    p.links = sc.get<int>(k + "links");
+    p.hose_length_m = sc.get<double>(k + "hose_length_m");
+    p.line_density_kgpm = sc.get<double>(k + "hose_line_density_kgpm");
+    p.hose_diameter_m = sc.get<double>(k + "hose_diameter_m");
+    p.drogue_mass_kg = sc.get<double>(k + "drogue_mass_kg");
+    p.drogue_radius_m = sc.get<double>(k + "drogue_radius_m");
+    p.drogue_cd = sc.get<double>(k + "drogue_cd");
+    p.drogue_drag_factor = sc.get<double>(k + "drogue_drag_factor");
+    p.hose_normal_drag_factor = sc.get<double>(k + "hose_normal_drag_factor");
+    const auto m = sc.vec3(k + "mount_m");
+    Drogue d;
+    d.id = id;
+    d.mount_T = Vector3d(m[0], m[1], m[2]);
+    try {
+      d.model = std::make_unique<tanker::HoseModel>(p, cond, d.mount_T, rtol, atol, method);
+    } catch (const std::invalid_argument& e) {
+      throw ScenarioError(sc.origin() + ": " + k + "*: " + e.what());
+    }
+    wind_in_->expect(wind_key(msg::BODY_DROGUE, id));
+    drogues_.push_back(std::move(d));
+  }
+  for (uint16_t rid : sc.receiver_ids()) {
+    const int did = sc.get<int>("receivers[" + std::to_string(sc.receiver_index(rid)) + "].drogue");
+    for (auto& d : drogues_) {
+      if (d.id == did) d.receiver_id = rid;
+    }
+    receiver_in_->expect(rid);
+  }
+  ctx.log().info("tanker: V_T {} m/s, h_T {} m, rho {:.4f} kg/m^3, mu {:.4e} Pa s, {} drogue(s), "
+                 "CVODE {} rtol {} atol {}",
+                 speed_, altitude_, cond.density_kgpm3, cond.viscosity_pas, drogues_.size(),
+                 sc.get<std::string>("tanker.integrator"), rtol, atol);
+}
+
+void TankerNode::initialize(NodeContext& ctx) {
+  for (auto& d : drogues_) {
+    // Undisturbed equilibrium in still air: the drogue frame's origin (DESIGN.md 2).
+    const Eigen::VectorXd x0 = d.model->equilibrium(tanker::HoseInputs{});
+    d.model->set_state(x0, 0.0);
+    d.origin_T = d.model->positions(x0).back();
+    d.equilibrium_angle = d.model->chord_angle(x0);
+    const auto snap = d.model->snapshot(tanker::HoseInputs{});
+    ctx.log().info("drogue {}: equilibrium chord angle {:.3f} deg, drogue at {} m from the mount "
+                   "(tanker axes), mount tension {:.1f} N, receiver {}",
+                   d.id, d.equilibrium_angle * 180.0 / M_PI, fmt3(d.origin_T - d.mount_T),
+                   snap.tension_N.front(), d.receiver_id);
+  }
+  publish(ctx, 0.0);
+}
+
+void TankerNode::step(NodeContext& ctx, const StepInfo& s) {
+  const auto c0 = std::chrono::steady_clock::now();
+  const Vector3d p_tanker = tanker_ned(s.t);
+  for (auto& d : drogues_) {
+    const int n = d.model->links();
+    const msg::WindSample& ws = wind_in_->at(wind_key(msg::BODY_DROGUE, d.id), s.k);
+    if (ws.points().empty()) {
+      throw InputError("WindSample(BODY_DROGUE, " + std::to_string(d.id) + ") stamped " +
+                       std::to_string(s.k) + " has no points; the atmosphere must send at least one");
+    }
+    tanker::HoseInputs in;
+    for (size_t i = 0; i < ws.points().size(); ++i) {
+      const Vector3d w = to_eigen(ws.points()[i].wind_ned());
+      if (!w.allFinite() || w.norm() > max_wind_) {
+        throw InputError("WindSample(BODY_DROGUE, " + std::to_string(d.id) + ") stamped " +
+                         std::to_string(s.k) + ", point " + std::to_string(i) + ": wind " + fmt3(w) +
+                         " m/s is " + (w.allFinite() ? "faster than tanker.max_wind_mps" : "not finite") +
+                         "; check the atmosphere service");
+      }
+    }
+    const auto& pts = ws.points();
+    if (static_cast<int>(pts.size()) >= n + 1) {
+      in.drogue_wind_T = to_eigen(pts[0].wind_ned());
+      for (int i = 1; i <= n; ++i) in.wind_T.push_back(to_eigen(pts[i].wind_ned()));
+    } else {
+      in.wind_T = {to_eigen(pts[0].wind_ned())};
+    }
+    const tanker::HoseSnapshot before = d.model->snapshot(in);
+    if (d.receiver_id != 0) {
+      const msg::ReceiverState& rs = receiver_in_->at(d.receiver_id, s.k);
+      const Vector3d fb = to_eigen(rs.forebody_ned()), cg = to_eigen(rs.position_ned());
+      const std::string where = "ReceiverState(" + std::to_string(d.receiver_id) + ") stamped " +
+                                std::to_string(s.k);
+      if (!fb.allFinite() || !cg.allFinite() || !to_eigen(rs.velocity_ned()).allFinite()) {
+        throw InputError(where + ": position, velocity or forebody_ned is not finite; check the receiver service");
+      }
+      const Vector3d fb_T = fb - p_tanker;
+      for (int i = 1; i <= n; ++i) {
+        const double dist = (before.p_T[i] - fb_T).norm();
+        if (dist < clearance_) {
+          throw InputError(where + ": receiver inside the hose of drogue " + std::to_string(d.id) +
+                           ": its forebody point " + fmt3(fb) + " (NED) is " + std::to_string(dist) +
+                           " m from hose node " + std::to_string(i) + " (< tanker.hose_clearance_m)");
+        }
+      }
+      if (bow_wave_) {
+        in.forebody_T = fb_T;
+        in.bow_wave_scale = bow_scale_;
+      }
+    }
+    d.last_bow_T = in.forebody_T ? d.model->snapshot(in).bow_wave_T : Vector3d::Zero();
+    try {
+      d.model->advance(s.t + s.dt, in);
+    } catch (const std::exception& e) {
+      throw std::runtime_error("drogue " + std::to_string(d.id) + ", step " + std::to_string(s.k) +
+                               ": " + e.what());
+    }
+  }
+  publish(ctx, s.t + s.dt);
+  cpu_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
+  ++steps_;
+}
+
+void TankerNode::publish(NodeContext& /*ctx*/, double t_out) {
+  const Vector3d p_tanker = tanker_ned(t_out);
+  const Vector3d v_tanker(speed_, 0.0, 0.0);
+  msg::TankerState ts;
+  ts.tanker_id(1);
+  ts.position_ned(to_msg(p_tanker));
+  ts.velocity_ned(to_msg(v_tanker));
+  ts.euler(to_msg(Vector3d::Zero()));
+  ts.mass(mass_);
+  ts.span(span_);
+  ts.airspeed(speed_);
+  tanker_out_->write(ts);
+  for (auto& d : drogues_) {
+    tanker::HoseInputs none;
+    const tanker::HoseSnapshot snap = d.model->snapshot(none);
+    const Vector3d p = snap.p_T.back(), v = snap.v_T.back();
+    const double tension = snap.tension_N.front();
+    if (!p.allFinite() || !v.allFinite() || !std::isfinite(tension)) {
+      throw std::runtime_error("drogue " + std::to_string(d.id) + ": the hose state is not finite at t = " +
+                               std::to_string(t_out) + " s (refusing to publish NaN)");
+    }
+    msg::DrogueState ds;
+    ds.drogue_id(d.id);
+    ds.position_d(to_msg(p - d.origin_T));
+    ds.velocity_d(to_msg(v));
+    ds.position_ned(to_msg(p_tanker + p));
+    ds.velocity_ned(to_msg(v_tanker + v));
+    ds.origin_ned(to_msg(p_tanker + d.origin_T));
+    ds.mount_ned(to_msg(p_tanker + d.mount_T));
+    std::vector<msg::Vec3> nodes;
+    nodes.reserve(snap.p_T.size() - 1);
+    for (size_t i = 1; i < snap.p_T.size(); ++i) nodes.push_back(to_msg(p_tanker + snap.p_T[i]));
+    ds.hose_nodes_ned(nodes);
+    ds.mount_tension(tension);
+    ds.bow_wave_force(to_msg(d.last_bow_T));
+    ds.receiver_id(d.receiver_id);
+    drogue_out_->write(ds);
+  }
+}
+
+void TankerNode::finish(NodeContext& ctx, bool completed) {
+  nlohmann::json j;
+  j["completed"] = completed;
+  j["steps"] = steps_;
+  j["cpu_ms_per_step"] = steps_ ? 1e3 * cpu_s_ / steps_ : 0.0;
+  for (const auto& d : drogues_) {
+    nlohmann::json e;
+    e["id"] = d.id;
+    e["receiver_id"] = d.receiver_id;
+    e["equilibrium_chord_angle_deg"] = d.equilibrium_angle * 180.0 / M_PI;
+    e["origin_T_m"] = {d.origin_T.x(), d.origin_T.y(), d.origin_T.z()};
+    e["cvode_steps"] = d.model->internal_steps();
+    e["rhs_evaluations"] = d.model->rhs_evaluations();
+    j["drogues"].push_back(e);
+  }
+  ctx.log().info("tanker: {} steps, {:.3f} ms CPU per step", steps_, steps_ ? 1e3 * cpu_s_ / steps_ : 0.0);
+  if (!ctx.run_dir().empty()) {
+    std::ofstream(ctx.run_dir() / "tanker_summary.json") << j.dump(2) << "\n";
+  }
+}
+
+}  // namespace aar

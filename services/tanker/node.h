@@ -1,0 +1,56 @@
+#pragma once
+// Tanker participant (role "tanker"): the tanker in straight, level flight and its
+// hose-drogue units (HoseModel, one per tanker.drogues[] entry).
+//
+// Inputs stamped k: WindSample(BODY_DROGUE, drogue id) per drogue (points: drogue
+// centre, hose nodes 1..N; fewer points: point 0 everywhere), ReceiverState per
+// scenario receiver (the receiver whose `drogue` is a drogue's id drives its bow wave,
+// from ReceiverState.forebody_ned and the tanker's own position at t_k).
+// Outputs stamped k+1: TankerState (tanker_id 1) and DrogueState per drogue, whose
+// drogue frame origin is the undisturbed equilibrium computed at start.
+// Refused inputs (aar::InputError): non-finite or absurd wind (tanker.max_wind_mps),
+// non-finite receiver state, a receiver forebody within tanker.hose_clearance_m of a
+// hose node ("inside the hose"). A non-finite model state stops the run as well.
+#include <Eigen/Core>
+
+#include <memory>
+#include <vector>
+
+#include "aar/node.h"
+#include "hose_model.h"
+
+namespace aar {
+
+class TankerNode : public Node {
+ public:
+  void configure(NodeContext& ctx) override;
+  void initialize(NodeContext& ctx) override;
+  void step(NodeContext& ctx, const StepInfo& s) override;
+  void finish(NodeContext& ctx, bool completed) override;
+
+ private:
+  struct Drogue {
+    uint16_t id = 0;
+    uint16_t receiver_id = 0;  // 0: no receiver behind this drogue
+    std::unique_ptr<tanker::HoseModel> model;
+    Eigen::Vector3d mount_T;
+    Eigen::Vector3d origin_T;  // undisturbed equilibrium of the drogue centre
+    double equilibrium_angle = 0.0;
+    Eigen::Vector3d last_bow_T = Eigen::Vector3d::Zero();
+  };
+  Input<msg::WindSample>* wind_in_ = nullptr;
+  Input<msg::ReceiverState>* receiver_in_ = nullptr;
+  Output<msg::TankerState>* tanker_out_ = nullptr;
+  Output<msg::DrogueState>* drogue_out_ = nullptr;
+  std::vector<Drogue> drogues_;
+  double speed_ = 120.0, altitude_ = 3000.0, mass_ = 0.0, span_ = 0.0;
+  double bow_scale_ = 1.0, max_wind_ = 100.0, clearance_ = 1.0;
+  bool bow_wave_ = true;
+  double cpu_s_ = 0.0;
+  uint32_t steps_ = 0;
+
+  Eigen::Vector3d tanker_ned(double t) const;
+  void publish(NodeContext& ctx, double t_out);
+};
+
+}  // namespace aar

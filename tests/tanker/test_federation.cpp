@@ -1,0 +1,195 @@
+// The tanker service in a federation: time master + aar-tanker + a feeder playing the
+// atmosphere and a receiver (feeder.cpp), as separate processes on DDS domains 150-153.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+extern char** environ;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kBin = AAR_TEST_BIN_DIR;
+
+struct Proc {
+  pid_t pid = -1;
+  int code = -1;
+};
+
+// Starts `exe args...` with stdout/stderr to files in dir; extra environment entries.
+Proc start(const std::string& exe, const std::vector<std::string>& args, const fs::path& out,
+           const std::vector<std::string>& env_extra = {}) {
+  std::vector<std::string> argv_s{exe};
+  argv_s.insert(argv_s.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : argv_s) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  std::vector<std::string> env_s;
+  for (char** e = environ; *e; ++e) env_s.emplace_back(*e);
+  env_s.insert(env_s.end(), env_extra.begin(), env_extra.end());
+  std::vector<char*> envp;
+  for (auto& e : env_s) envp.push_back(e.data());
+  envp.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, (out.string() + ".out").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&fa, 2, (out.string() + ".err").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  Proc p;
+  if (posix_spawn(&p.pid, exe.c_str(), &fa, nullptr, argv.data(), envp.data()) != 0) p.pid = -1;
+  posix_spawn_file_actions_destroy(&fa);
+  return p;
+}
+
+// Waits for all; kills (only these pids) after the timeout.
+void wait_all(std::vector<Proc*> ps, double timeout_s) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  for (;;) {
+    bool running = false;
+    for (auto* p : ps) {
+      if (p->pid > 0 && p->code == -1) {
+        int st = 0;
+        if (waitpid(p->pid, &st, WNOHANG) == p->pid) {
+          p->code = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+        } else {
+          running = true;
+        }
+      }
+    }
+    if (!running) return;
+    if (std::chrono::steady_clock::now() > until) {
+      for (auto* p : ps) {
+        if (p->pid > 0 && p->code == -1) {
+          kill(p->pid, SIGKILL);
+          int st = 0;
+          waitpid(p->pid, &st, 0);
+          p->code = 999;
+        }
+      }
+      return;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+std::map<std::string, double> read_result(const fs::path& p) {
+  std::map<std::string, double> m;
+  std::ifstream f(p);
+  std::string k;
+  double v;
+  while (f >> k >> v) m[k] = v;
+  return m;
+}
+
+struct FedRun {
+  Proc master, tanker, feeder;
+  fs::path dir;
+};
+
+FedRun run_federation(const std::string& mode, int domain, double duration_s) {
+  FedRun r;
+  r.dir = fs::temp_directory_path() / ("aar_tanker_fed_" + mode + "_" + std::to_string(getpid()));
+  fs::remove_all(r.dir);
+  fs::create_directories(r.dir);
+  const fs::path sc = r.dir / "scenario.yaml";
+  std::ofstream(sc) << "name: tanker-federation-" << mode << "\n"
+                    << "seed: 7\n"
+                    << "run: {dt_s: 0.01, duration_s: " << duration_s << ", domain: " << domain
+                    << ", join_timeout_s: 30, step_deadline_s: 20}\n"
+                    << "tanker: {drogues: [{id: 1}]}\n"
+                    << "receivers: [{id: 1, drogue: 1}]\n"
+                    << "participants:\n"
+                    << "  - {name: tanker, role: tanker}\n"
+                    << "  - {name: feeder, role: test}\n";
+  const std::vector<std::string> common{"--scenario", sc.string(), "--run-dir", r.dir.string()};
+  auto args = [&](const std::string& name) {
+    auto a = common;
+    a.push_back("--name");
+    a.push_back(name);
+    return a;
+  };
+  r.master = start(kBin + "/aar-time-master", args("time-master"), r.dir / "master");
+  r.tanker = start(kBin + "/aar-tanker", args("tanker"), r.dir / "tanker");
+  r.feeder = start(kBin + "/aar-tanker-test-feeder", args("feeder"), r.dir / "feeder",
+                   {"AAR_TANKER_FEED=" + mode, "AAR_TANKER_FEED_AT=50"});
+  wait_all({&r.master, &r.tanker, &r.feeder}, 90.0);
+  return r;
+}
+
+std::string all_text(const FedRun& r) {
+  std::string s;
+  for (const auto& e : fs::directory_iterator(r.dir)) {
+    if (e.path().extension() == ".err" || e.path().extension() == ".out" || e.path().extension() == ".log") {
+      s += slurp(e.path());
+    }
+  }
+  return s;
+}
+
+}  // namespace
+
+TEST(TankerFederation, PublishesEveryStepStampedAndConsistent) {
+  const FedRun r = run_federation("normal", 150, 3.0);
+  ASSERT_EQ(r.master.code, 0) << all_text(r);
+  ASSERT_EQ(r.tanker.code, 0) << all_text(r);
+  ASSERT_EQ(r.feeder.code, 0) << all_text(r);
+  auto res = read_result(r.dir / "feeder_result.txt");
+  EXPECT_EQ(res["steps"], 300);           // 3 s at 10 ms: inputs stamped 0..299 all seen
+  EXPECT_EQ(res["stamps_ok"], 1);
+  EXPECT_EQ(res["consistent"], 1);
+  EXPECT_EQ(res["finite"], 1);
+  EXPECT_EQ(res["origin_moves_with_tanker_only"], 1);
+  EXPECT_EQ(res["nodes"], 20);
+  EXPECT_EQ(res["receiver_id"], 1);
+  // Mount tension about the drag + weight of the calibrated hose-drogue (~1.9 kN, the
+  // pendulum's equivalent drag 1840 N and weight 690 N: |(D, W)| ~ 1960 N).
+  EXPECT_GT(res["tension"], 1500);
+  EXPECT_LT(res["tension"], 2500);
+  // The receiver reached contact at 2 s: the bow wave acted (tens of newtons) and pushed
+  // the drogue to the right.
+  EXPECT_GT(res["max_bow"], 20);
+  EXPECT_LT(res["max_bow"], 200);
+  EXPECT_GT(res["pd_y"], 0.0);
+  EXPECT_TRUE(fs::exists(r.dir / "tanker_summary.json"));
+}
+
+class TankerFederationFault : public ::testing::TestWithParam<std::tuple<std::string, int, std::string>> {};
+
+TEST_P(TankerFederationFault, StopsTheRunWithAClearError) {
+  const auto& [mode, domain, expect] = GetParam();
+  const FedRun r = run_federation(mode, domain, 3.0);
+  const std::string text = all_text(r);
+  EXPECT_EQ(r.tanker.code, 4) << text;   // exit_code::failed
+  EXPECT_NE(r.master.code, 0) << text;
+  EXPECT_NE(r.master.code, 999) << text;  // not a timeout
+  EXPECT_NE(text.find(expect), std::string::npos) << "expected '" << expect << "' in:\n" << text;
+  auto res = read_result(r.dir / "feeder_result.txt");
+  EXPECT_EQ(res["finite"], 1);  // never a silent NaN in the outputs
+  EXPECT_LE(res["steps"], 52);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    BadInputs, TankerFederationFault,
+    ::testing::Values(std::make_tuple("nan_wind", 151, "not finite"),
+                      std::make_tuple("huge_wind", 152, "faster than tanker.max_wind_mps"),
+                      std::make_tuple("inside_hose", 153, "inside the hose")),
+    [](const auto& info) { return std::get<0>(info.param); });
