@@ -1,0 +1,224 @@
+// Sensor and guidance services in a federation with a scripted participant
+// (aar-sg-feeder: tanker + receiver with a perfect autopilot, optionally the sensor too),
+// as separate processes on private DDS domains (170-179 belong to these tests).
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Proc {
+  pid_t pid = -1;
+  int status = -1;
+  bool done = false;
+};
+
+Proc spawn(const std::string& exe, const std::vector<std::string>& args) {
+  std::vector<std::string> a = args;
+  std::string e = exe;
+  std::vector<char*> argv{e.data()};
+  for (auto& s : a) argv.push_back(s.data());
+  argv.push_back(nullptr);
+  Proc p;
+  p.pid = fork();
+  if (p.pid == 0) {
+    execv(exe.c_str(), argv.data());
+    _exit(127);
+  }
+  return p;
+}
+
+// Waits for every process; guard of 100 s wall time (kills the rest; not a timed assert).
+bool wait_all(std::vector<Proc*> ps) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(100);
+  while (true) {
+    bool all = true;
+    for (auto* p : ps) {
+      if (p->done) continue;
+      int st = 0;
+      if (waitpid(p->pid, &st, WNOHANG) == p->pid) {
+        p->done = true;
+        p->status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+      } else {
+        all = false;
+      }
+    }
+    if (all) return true;
+    if (std::chrono::steady_clock::now() > until) {
+      for (auto* p : ps)
+        if (!p->done) {
+          kill(p->pid, SIGKILL);
+          waitpid(p->pid, nullptr, 0);
+          p->done = true;
+        }
+      return false;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+size_t count_lines(const fs::path& p) {
+  std::ifstream f(p);
+  std::string l;
+  size_t n = 0;
+  while (std::getline(f, l)) ++n;
+  return n;
+}
+
+struct Event {
+  int attempt = 0;
+  double T = 0, dy = 0, dz = 0;
+  int learned = 0;
+  double bow_y = 0, bow_z = 0, off_y = 0, off_z = 0, true_y = NAN, true_z = NAN;
+};
+
+std::vector<Event> events_of(const std::string& report) {
+  std::vector<Event> out;
+  std::istringstream in(report);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("event ", 0) != 0) continue;
+    std::istringstream l(line.substr(6));
+    Event e;
+    std::string word;
+    l >> e.attempt >> e.T >> e.dy >> e.dz >> e.learned >> e.bow_y >> e.bow_z >> e.off_y >> e.off_z >>
+        word >> e.true_y >> e.true_z;
+    out.push_back(e);
+  }
+  return out;
+}
+
+struct Federation {
+  fs::path dir;
+  Proc master, sensor, guidance, feeder;
+  bool with_sensor;
+  bool finished = false;
+  static constexpr int kSteps = 1500;  // 30 s at 0.02 s
+
+  Federation(const std::string& tag, int domain, bool real_sensor, int strategy)
+      : with_sensor(real_sensor) {
+    dir = fs::temp_directory_path() / ("aar_sg_" + tag + "_" + std::to_string(getpid()));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const std::string feeder_name = real_sensor ? "feeder" : "feeder-sensor";
+    const fs::path scen = dir / "scenario.yaml";
+    std::ofstream(scen) << "name: sg-" << tag << "\n"
+                        << "seed: 5\n"
+                        << "run: {dt_s: 0.02, duration_s: 30.0, domain: " << domain
+                        << ", join_timeout_s: 20}\n"
+                        << "receivers:\n"
+                        << "  - id: 1\n"
+                        << "    drogue: 1\n"
+                        << "    start_d_m: [-4, 0, 0]\n"
+                        << "    sensor: {rate_hz: 30, latency_s: 0.06, dropout_probability: 0.05}\n"
+                        << "    guidance: {strategy: " << strategy
+                        << ", attempts: 2, kp: [0.8, 0.8, 0.8], standby_m: 3, observe_s: 2,"
+                        << " closing_speed_mps: 1.0, start_s: 2, cycle_s: 15}\n"
+                        << "participants:\n"
+                        << (real_sensor ? "  - {name: sensor-1, role: sensor, vehicle_id: 1}\n" : "")
+                        << "  - {name: guidance-1, role: guidance, vehicle_id: 1}\n"
+                        << "  - {name: " << feeder_name << ", role: test, vehicle_id: 1}\n";
+    const std::string bin = AAR_BIN_DIR;
+    const std::vector<std::string> common = {"--scenario", scen.string(), "--run-dir", dir.string(),
+                                             "--quiet"};
+    auto with = [&](std::vector<std::string> a) {
+      a.insert(a.end(), common.begin(), common.end());
+      return a;
+    };
+    master = spawn(bin + "/aar-time-master", with({}));
+    if (real_sensor) sensor = spawn(bin + "/aar-sensor", with({"--name", "sensor-1"}));
+    guidance = spawn(bin + "/aar-guidance", with({"--name", "guidance-1"}));
+    feeder = spawn(bin + "/aar-sg-feeder", with({"--name", feeder_name}));
+    std::vector<Proc*> ps{&master, &guidance, &feeder};
+    if (real_sensor) ps.push_back(&sensor);
+    finished = wait_all(ps);
+  }
+  ~Federation() {
+    if (!::testing::Test::HasFailure()) fs::remove_all(dir);
+  }
+};
+
+}  // namespace
+
+TEST(SensorGuidanceFederation, StampedSamplesAndOneDockingEventPerAttempt) {
+  // GIVEN aar-sensor and aar-guidance (Strategy 1, two attempts) with a scripted tanker
+  // and receiver whose drogue is pushed [-0.05, 0.30, -0.25] m by the probe's bow wave,
+  // THEN every sample read is stamped k with t_k, the sensor's fresh samples match the
+  // truth at t - latency within 6 sigma, exactly two DockingEvents arrive, the first
+  // misses by about the offset, the second (after Eq. 8 with K_p = 0.8) succeeds, and the
+  // result files are written.
+  Federation f("ok", 171, true, 1);
+  ASSERT_TRUE(f.finished) << "federation did not finish; logs in " << f.dir;
+  EXPECT_EQ(f.master.status, 0) << slurp(f.dir / "time-master.log");
+  EXPECT_EQ(f.sensor.status, 0) << slurp(f.dir / "sensor-1.log");
+  EXPECT_EQ(f.guidance.status, 0) << slurp(f.dir / "guidance-1.log");
+  EXPECT_EQ(f.feeder.status, 0) << slurp(f.dir / "feeder.log");
+  const std::string report = slurp(f.dir / "feeder.report");
+  EXPECT_NE(report.find("errors 0\n"), std::string::npos) << report;
+  EXPECT_NE(report.find("events 2\n"), std::string::npos) << report;
+  const auto ev = events_of(report);
+  ASSERT_EQ(ev.size(), 2u) << report;
+  EXPECT_EQ(ev[0].attempt, 1);
+  EXPECT_EQ(ev[1].attempt, 2);
+  for (const auto& e : ev) {
+    EXPECT_EQ(e.learned, 1);
+    EXPECT_NEAR(e.dy, e.true_y, 0.03) << report;
+    EXPECT_NEAR(e.dz, e.true_z, 0.03) << report;
+  }
+  EXPECT_GT(std::hypot(ev[0].dy, ev[0].dz), 0.2);  // fails by the bow-wave offset
+  EXPECT_LT(std::hypot(ev[1].dy, ev[1].dz), 0.2);  // learned: success
+  EXPECT_NEAR(ev[0].bow_y, 0.8 * ev[0].dy, 1e-6);  // Eq. 8 from r_bow = 0
+  EXPECT_NEAR(ev[1].bow_z, 0.8 * (ev[0].dz + ev[1].dz), 1e-6);
+  EXPECT_EQ(count_lines(f.dir / "events-1.jsonl"), 2u);
+  EXPECT_EQ(count_lines(f.dir / "history-1.csv"), Federation::kSteps + 1u);
+  EXPECT_EQ(count_lines(f.dir / "truth-1.csv"), Federation::kSteps + 1u);
+  EXPECT_TRUE(fs::exists(f.dir / "learned_offsets.json"));
+  const std::string glog = slurp(f.dir / "guidance-1.log");
+  EXPECT_NE(glog.find("2 attempts, 1 successful, 2 learned from"), std::string::npos) << glog;
+}
+
+TEST(SensorGuidanceFederation, NanOrInvalidMeasurementsNeverReachTheLearningLaw) {
+  // GIVEN a scripted sensor that, near the drogue, alternates samples flagged invalid
+  // (holding a fake crossing and a 0.9 m error) and samples flagged valid holding NaN,
+  // THEN the guidance keeps running, both attempts end at the true crossing with the true
+  // error, and the learning terms are exactly K_p times the true errors (Eq. 14).
+  Federation f("nan", 172, false, 2);
+  ASSERT_TRUE(f.finished) << "federation did not finish; logs in " << f.dir;
+  EXPECT_EQ(f.master.status, 0) << slurp(f.dir / "time-master.log");
+  EXPECT_EQ(f.guidance.status, 0) << slurp(f.dir / "guidance-1.log");
+  EXPECT_EQ(f.feeder.status, 0) << slurp(f.dir / "feeder-sensor.log");
+  const std::string report = slurp(f.dir / "feeder-sensor.report");
+  EXPECT_NE(report.find("errors 0\n"), std::string::npos) << report;
+  const auto ev = events_of(report);
+  ASSERT_EQ(ev.size(), 2u) << report;
+  for (const auto& e : ev) {
+    EXPECT_EQ(e.learned, 1);
+    EXPECT_LT(std::abs(e.dy), 0.5) << report;  // never the injected 0.9 m
+    EXPECT_NEAR(e.dy, e.true_y, 0.02) << report;
+    EXPECT_NEAR(e.dz, e.true_z, 0.02) << report;
+  }
+  EXPECT_NEAR(ev[0].off_y, 0.8 * ev[0].dy, 1e-6);
+  EXPECT_NEAR(ev[1].off_y, 0.8 * (ev[0].dy + ev[1].dy), 1e-6);
+  EXPECT_NEAR(ev[1].off_z, 0.8 * (ev[0].dz + ev[1].dz), 1e-6);
+  const std::string glog = slurp(f.dir / "guidance-1.log");
+  EXPECT_NE(glog.find("flagged valid but not finite"), std::string::npos) << glog;
+}
