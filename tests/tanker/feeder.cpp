@@ -3,8 +3,11 @@
 // Behaviour from the environment (the scenario schema has no place for it):
 //   AAR_TANKER_FEED     normal | nan_wind | huge_wind | inside_hose
 //   AAR_TANKER_FEED_AT  step at which the fault is injected (default 50)
+// Winds go to every drogue of the scenario; the receiver (id 1) sits behind drogue 1.
 // Writes <run_dir>/feeder_result.txt (key value lines) in finish().
+#include <array>
 #include <cmath>
+#include <cstring>
 #include <cstdlib>
 #include <fstream>
 #include <limits>
@@ -36,12 +39,13 @@ class FeederNode : public aar::Node {
     wind_out_ = &ctx.output<aar::msg::WindSample>();
     rec_out_ = &ctx.output<aar::msg::ReceiverState>();
     drogue_in_ = &ctx.input<aar::msg::DrogueState>();
-    drogue_in_->expect(1);
+    drogue_ids_ = ctx.scenario().drogue_ids();
+    for (auto id : drogue_ids_) drogue_in_->expect(id);
     tanker_in_ = &ctx.input<aar::msg::TankerState>();
     tanker_in_->expect(1);
   }
   void initialize(aar::NodeContext&) override {
-    write_wind(0, 1);
+    for (auto id : drogue_ids_) write_wind(id, 0, 1);
     // Receiver far behind: forebody 30 m behind the tanker's tail.
     aar::msg::ReceiverState r;
     r.receiver_id(1);
@@ -78,8 +82,24 @@ class FeederNode : public aar::Node {
     origin_moves_ |= std::abs(d.origin_ned().z() - origin_[2]) > 1e-9 ||
                      std::abs(d.origin_ned().x() - origin_[0] - speed_ * t_k) > 1e-6;
 
+    // Every drogue: digest of all its published values (determinism check); the
+    // drogues without a receiver must report receiver 0 and no bow wave.
+    for (auto id : drogue_ids_) {
+      const auto& o = drogue_in_->at(id, s.k);
+      const double dv[] = {o.position_d().x(), o.position_d().y(), o.position_d().z(), o.velocity_d().x(),
+                           o.velocity_d().y(), o.velocity_d().z(), o.position_ned().x(), o.position_ned().z(),
+                           o.mount_tension(), o.bow_wave_force().y()};
+      for (double v : dv) {
+        uint64_t b;
+        std::memcpy(&b, &v, 8);
+        for (int i = 0; i < 8; ++i) digest_ = (digest_ ^ ((b >> (8 * i)) & 0xff)) * 1099511628211ull;
+        finite_ &= std::isfinite(v);
+      }
+      if (id != 1 && (o.receiver_id() != 0 || o.bow_wave_force().y() != 0.0)) others_ok_ = false;
+      if (id != 1) max_other_pd_ = std::max(max_other_pd_, std::hypot(o.position_d().x(), o.position_d().y(), o.position_d().z()));
+    }
     const bool fault = static_cast<int>(s.k) + 1 == fault_at_;
-    write_wind(s.k + 1, links_ + 1, fault);
+    for (auto id : drogue_ids_) write_wind(id, s.k + 1, links_ + 1, fault);
     // Receiver: probe tip approaches the drogue frame origin along -x and reaches
     // contact at t = 2 s (forebody 2.2 m behind, 0.54 m left of the probe).
     aar::msg::ReceiverState r;
@@ -105,14 +125,16 @@ class FeederNode : public aar::Node {
     f << "completed " << completed << "\nsteps " << steps_ << "\nstamps_ok " << stamps_ok_ << "\nconsistent "
       << consistent_ << "\nfinite " << finite_ << "\nnodes " << nodes_ << "\ntension " << tension_
       << "\nmax_bow " << max_bow_ << "\nreceiver_id " << receiver_id_ << "\norigin_moves_with_tanker_only "
-      << !origin_moves_ << "\npd_x " << pd_[0] << "\npd_y " << pd_[1] << "\npd_z " << pd_[2] << "\n";
+      << !origin_moves_ << "\ndrogues " << drogue_ids_.size() << "\nothers_ok " << others_ok_
+      << "\nmax_other_pd " << max_other_pd_ << "\ndigest_lo " << (digest_ & 0xffffffffull) << "\ndigest_hi "
+      << (digest_ >> 32) << "\npd_x " << pd_[0] << "\npd_y " << pd_[1] << "\npd_z " << pd_[2] << "\n";
   }
 
  private:
-  void write_wind(uint32_t stamp, int points, bool fault = false) {
+  void write_wind(uint16_t id, uint32_t stamp, int points, bool fault = false) {
     aar::msg::WindSample w;
     w.kind(aar::msg::BODY_DROGUE);
-    w.body_id(1);
+    w.body_id(id);
     std::vector<aar::msg::WindPoint> pts(points);
     for (int i = 0; i < points; ++i) {
       const double ph = 0.05 * stamp + 0.1 * i;
@@ -121,6 +143,7 @@ class FeederNode : public aar::Node {
       pts[i].temperature(268.65);
       pts[i].speed_of_sound(328.6);
     }
+    if (id != 1) fault = false;
     if (fault && mode_ == "nan_wind") pts[0].wind_ned(v3(std::numeric_limits<double>::quiet_NaN(), 0, 0));
     if (fault && mode_ == "huge_wind") pts[points - 1].wind_ned(v3(0, 1e6, 0));
     w.points(pts);
@@ -134,6 +157,10 @@ class FeederNode : public aar::Node {
   aar::Output<aar::msg::ReceiverState>* rec_out_ = nullptr;
   aar::Input<aar::msg::DrogueState>* drogue_in_ = nullptr;
   aar::Input<aar::msg::TankerState>* tanker_in_ = nullptr;
+  std::vector<uint16_t> drogue_ids_;
+  uint64_t digest_ = 1469598103934665603ull;
+  bool others_ok_ = true;
+  double max_other_pd_ = 0.0;
   uint32_t steps_ = 0;
   bool stamps_ok_ = true, consistent_ = true, finite_ = true, origin_moves_ = false;
   size_t nodes_ = 0;

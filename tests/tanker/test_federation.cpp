@@ -105,9 +105,10 @@ struct FedRun {
   fs::path dir;
 };
 
-FedRun run_federation(const std::string& mode, int domain, double duration_s) {
+FedRun run_federation(const std::string& mode, int domain, double duration_s,
+                      const std::string& drogues = "[{id: 1}]", const std::string& tag = "") {
   FedRun r;
-  r.dir = fs::temp_directory_path() / ("aar_tanker_fed_" + mode + "_" + std::to_string(getpid()));
+  r.dir = fs::temp_directory_path() / ("aar_tanker_fed_" + mode + tag + "_" + std::to_string(getpid()));
   fs::remove_all(r.dir);
   fs::create_directories(r.dir);
   const fs::path sc = r.dir / "scenario.yaml";
@@ -115,7 +116,7 @@ FedRun run_federation(const std::string& mode, int domain, double duration_s) {
                     << "seed: 7\n"
                     << "run: {dt_s: 0.01, duration_s: " << duration_s << ", domain: " << domain
                     << ", join_timeout_s: 30, step_deadline_s: 20}\n"
-                    << "tanker: {drogues: [{id: 1}]}\n"
+                    << "tanker: {drogues: " << drogues << "}\n"
                     << "receivers: [{id: 1, drogue: 1}]\n"
                     << "participants:\n"
                     << "  - {name: tanker, role: tanker}\n"
@@ -170,6 +171,34 @@ TEST(TankerFederation, PublishesEveryStepStampedAndConsistent) {
   EXPECT_LT(res["max_bow"], 200);
   EXPECT_GT(res["pd_y"], 0.0);
   EXPECT_TRUE(fs::exists(r.dir / "tanker_summary.json"));
+}
+
+TEST(TankerFederation, SameScenarioGivesBitIdenticalSamples) {
+  const FedRun a = run_federation("normal", 155, 1.0, "[{id: 1}]", "_a");
+  const FedRun b = run_federation("normal", 156, 1.0, "[{id: 1}]", "_b");
+  ASSERT_EQ(a.tanker.code, 0) << all_text(a);
+  ASSERT_EQ(b.tanker.code, 0) << all_text(b);
+  auto ra = read_result(a.dir / "feeder_result.txt"), rb = read_result(b.dir / "feeder_result.txt");
+  EXPECT_EQ(ra["steps"], 100);
+  EXPECT_EQ(ra["digest_lo"], rb["digest_lo"]);
+  EXPECT_EQ(ra["digest_hi"], rb["digest_hi"]);
+}
+
+TEST(TankerFederation, TwoDroguesEachWithItsOwnMountAndParameters) {
+  // A centreline hose and a wing pod with a shorter, 10-link hose; the receiver is
+  // behind drogue 1 only.
+  const FedRun r = run_federation(
+      "normal", 154, 1.0,
+      "[{id: 1}, {id: 2, mount_m: [-8, 15, 1.5], links: 10, hose_length_m: 12}]");
+  ASSERT_EQ(r.tanker.code, 0) << all_text(r);
+  ASSERT_EQ(r.feeder.code, 0) << all_text(r);
+  auto res = read_result(r.dir / "feeder_result.txt");
+  EXPECT_EQ(res["drogues"], 2);
+  EXPECT_EQ(res["others_ok"], 1);
+  EXPECT_EQ(res["finite"], 1);
+  EXPECT_LT(res["max_other_pd"], 0.2);  // only light wind acts on drogue 2
+  const std::string log = slurp(r.dir / "tanker.log");
+  EXPECT_NE(log.find("drogue 2: equilibrium chord angle"), std::string::npos) << log;
 }
 
 class TankerFederationFault : public ::testing::TestWithParam<std::tuple<std::string, int, std::string>> {};
