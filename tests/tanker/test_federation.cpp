@@ -136,6 +136,11 @@ FedRun run_federation(const std::string& mode, int domain, double duration_s,
   return r;
 }
 
+// Run folders are kept for a failed test (for its logs) and removed otherwise.
+void cleanup(const FedRun& r) {
+  if (!::testing::Test::HasFailure()) fs::remove_all(r.dir);
+}
+
 std::string all_text(const FedRun& r) {
   std::string s;
   for (const auto& e : fs::directory_iterator(r.dir)) {
@@ -171,6 +176,7 @@ TEST(TankerFederation, PublishesEveryStepStampedAndConsistent) {
   EXPECT_LT(res["max_bow"], 200);
   EXPECT_GT(res["pd_y"], 0.0);
   EXPECT_TRUE(fs::exists(r.dir / "tanker_summary.json"));
+  cleanup(r);
 }
 
 TEST(TankerFederation, SameScenarioGivesBitIdenticalSamples) {
@@ -182,6 +188,8 @@ TEST(TankerFederation, SameScenarioGivesBitIdenticalSamples) {
   EXPECT_EQ(ra["steps"], 100);
   EXPECT_EQ(ra["digest_lo"], rb["digest_lo"]);
   EXPECT_EQ(ra["digest_hi"], rb["digest_hi"]);
+  cleanup(a);
+  cleanup(b);
 }
 
 TEST(TankerFederation, TwoDroguesEachWithItsOwnMountAndParameters) {
@@ -189,7 +197,7 @@ TEST(TankerFederation, TwoDroguesEachWithItsOwnMountAndParameters) {
   // behind drogue 1 only.
   const FedRun r = run_federation(
       "normal", 154, 1.0,
-      "[{id: 1}, {id: 2, mount_m: [-8, 15, 1.5], links: 10, hose_length_m: 12}]");
+      "[{id: 1}, {id: 2, mount_m: [-8, 15, 1.5], links: 10, hose_length_m: 12}]", "_two");
   ASSERT_EQ(r.tanker.code, 0) << all_text(r);
   ASSERT_EQ(r.feeder.code, 0) << all_text(r);
   auto res = read_result(r.dir / "feeder_result.txt");
@@ -199,6 +207,7 @@ TEST(TankerFederation, TwoDroguesEachWithItsOwnMountAndParameters) {
   EXPECT_LT(res["max_other_pd"], 0.2);  // only light wind acts on drogue 2
   const std::string log = slurp(r.dir / "tanker.log");
   EXPECT_NE(log.find("drogue 2: equilibrium chord angle"), std::string::npos) << log;
+  cleanup(r);
 }
 
 class TankerFederationFault : public ::testing::TestWithParam<std::tuple<std::string, int, std::string>> {};
@@ -214,6 +223,7 @@ TEST_P(TankerFederationFault, StopsTheRunWithAClearError) {
   auto res = read_result(r.dir / "feeder_result.txt");
   EXPECT_EQ(res["finite"], 1);  // never a silent NaN in the outputs
   EXPECT_LE(res["steps"], 52);
+  cleanup(r);
 }
 
 INSTANTIATE_TEST_SUITE_P(
