@@ -21,9 +21,10 @@ std::vector<Param> tanker_section() {
        {"adams", "adams_newton", "bdf"}},
       {"tanker.max_wind_mps", T::Float, "100", 1, 1000, "m/s",
        "a wind sample faster than this is refused as absurd (the run stops with an error)"},
-      {"tanker.hose_clearance_m", T::Float, "1.0", 0, 10, "m",
+      {"tanker.hose_clearance_m", T::Float, "0.5", 0, 10, "m",
        "a receiver forebody reference point nearer than this to any hose node means the receiver "
-       "is inside the hose: the run stops with an error (contact puts it about 2.3 m from the drogue)"},
+       "is inside the hose: the run stops with an error (contact puts it about 2.3 m from the drogue; "
+       "0 switches the check off)"},
       {"tanker.drogues", T::List, "[{id: 1}]", 0, 0, "", "hose-drogue units (one by default)"},
       {"tanker.drogues[].id", T::Int, "", 1, 999, "", "drogue id (key of DrogueState)"},
       {"tanker.drogues[].mount_m", T::Vec3, "[-10, 0, 1]", -100, 100, "m",
