@@ -114,6 +114,9 @@ void GuidanceNode::configure(NodeContext& ctx) {
   if (source == "zero" && sc.get<bool>(k + "initial_value")) {
     r_bow0 = initial_bow_offset(ep, condition_);
     source = "pendulum initial value estimator (Eqs. 20-22)";
+    if (ip.strategy == 2)
+      log.warn("{}initial_value sets r_bow (Eq. 21), which Strategy 2 does not use; r_off starts at zero",
+               k);
   }
 
   try {

@@ -2,6 +2,10 @@ add_executable(test_guidance_model test_ilc_terminal_model.cpp test_initial_valu
 target_link_libraries(test_guidance_model PRIVATE aar_guidance_model GTest::gtest_main)
 gtest_discover_tests(test_guidance_model DISCOVERY_TIMEOUT 60)
 
+add_executable(test_guidance_store test_offset_store.cpp)
+target_link_libraries(test_guidance_store PRIVATE aar_guidance_store GTest::gtest_main)
+gtest_discover_tests(test_guidance_store DISCOVERY_TIMEOUT 60)
+
 if(TARGET aar_guidance_node AND TARGET aar_sensor AND TARGET aar_time_master)
   # Scripted tanker/receiver (and optionally sensor) for the federation tests.
   add_executable(aar_sg_feeder feeder.cpp)

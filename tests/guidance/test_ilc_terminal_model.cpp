@@ -138,7 +138,7 @@ TEST(IlcTerminalModel, BoundedRandomTermsStayWithinB1AndB2) {
   std::mt19937_64 rng(2024);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   auto ball = [&](double r) {
-    Vector3d v;
+    Vector3d v = Vector3d::Zero();
     do v = Vector3d(u(rng), u(rng), u(rng));
     while (v.norm() > 1.0);
     return v * r;
