@@ -19,6 +19,9 @@ std::vector<Param> tanker_section() {
        "CVODE method: adams (Adams-Moulton, fixed-point iteration; fastest), adams_newton or bdf "
        "(Newton iteration with the dense linear solver)",
        {"adams", "adams_newton", "bdf"}},
+      {"tanker.settle_in_first_wind", T::Bool, "true", 0, 0, "",
+       "at step 0 put each hose in its equilibrium for the wind stamped 0 (no startup transient); "
+       "the drogue frame origin stays the still-air equilibrium"},
       {"tanker.max_wind_mps", T::Float, "100", 1, 1000, "m/s",
        "a wind sample faster than this is refused as absurd (the run stops with an error)"},
       {"tanker.hose_clearance_m", T::Float, "0.5", 0, 10, "m",

@@ -53,6 +53,7 @@ void TankerNode::configure(NodeContext& ctx) {
   bow_scale_ = sc.get<double>("tanker.bow_wave_scale");
   max_wind_ = sc.get<double>("tanker.max_wind_mps");
   clearance_ = sc.get<double>("tanker.hose_clearance_m");
+  settle_first_ = sc.get<bool>("tanker.settle_in_first_wind");
   const double rtol = sc.get<double>("tanker.rtol"), atol = sc.get<double>("tanker.atol");
   const auto method = integrator_from(sc.get<std::string>("tanker.integrator"));
 
@@ -147,6 +148,14 @@ void TankerNode::step(NodeContext& ctx, const StepInfo& s) {
       for (int i = 1; i <= n; ++i) in.wind_T.push_back(to_eigen(pts[i].wind_ned()));
     } else {
       in.wind_T = {to_eigen(pts[0].wind_ned())};
+    }
+    if (s.k == 0 && settle_first_) {
+      // Start in equilibrium with the first wind the atmosphere sends (no startup
+      // transient: the hose would otherwise ring for about a minute, damping ratio 0.07).
+      const Vector3d p0 = d.model->positions(d.model->state()).back();
+      d.model->set_state(d.model->equilibrium(in), s.t);
+      ctx.log().info("drogue {}: settled into the wind of step 0: drogue moved by {} m", d.id,
+                     fmt3(d.model->positions(d.model->state()).back() - p0));
     }
     const tanker::HoseSnapshot before = d.model->snapshot(in);
     if (d.receiver_id != 0) {

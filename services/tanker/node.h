@@ -7,7 +7,9 @@
 // scenario receiver (the receiver whose `drogue` is a drogue's id drives its bow wave,
 // from ReceiverState.forebody_ned and the tanker's own position at t_k).
 // Outputs stamped k+1: TankerState (tanker_id 1) and DrogueState per drogue, whose
-// drogue frame origin is the undisturbed equilibrium computed at start.
+// drogue frame origin is the undisturbed equilibrium computed at start (still air). With
+// tanker.settle_in_first_wind the hose is re-set at step 0 to its equilibrium in the wind
+// stamped 0, so a mean wind (e.g. the tanker's downwash) does not start a transient.
 // Refused inputs (aar::InputError): non-finite or absurd wind (tanker.max_wind_mps),
 // non-finite receiver state, a receiver forebody within tanker.hose_clearance_m of a
 // hose node ("inside the hose"). A non-finite model state stops the run as well.
@@ -46,6 +48,7 @@ class TankerNode : public Node {
   double speed_ = 120.0, altitude_ = 3000.0, mass_ = 0.0, span_ = 0.0;
   double bow_scale_ = 1.0, max_wind_ = 100.0, clearance_ = 1.0;
   bool bow_wave_ = true;
+  bool settle_first_ = true;
   double cpu_s_ = 0.0;
   uint32_t steps_ = 0;
 
