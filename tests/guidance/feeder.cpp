@@ -9,6 +9,10 @@
 // Name containing "sensor": it also plays the sensor (RelativeMeasurement(1), the exact
 // truth), injecting near the drogue, on alternate steps, samples flagged invalid that
 // hold a fake crossing with a 0.9 m error and samples flagged valid that hold NaN.
+// Name containing "receiver": it plays only the receiver (with a real aar-tanker and
+// aar-atmosphere): in DrogueState(1) for the drogue-frame origin, out ReceiverState(1)
+// with probe_d, probe_ned, cg and forebody (body axes parallel to NED, probe and forebody
+// offsets from the scenario) moving with the tanker.
 // Checks: stamps of every sample it reads; for aar-sensor's samples, that a fresh valid
 // measurement equals its truth at measured_time within 6 sigma and that measured_time is
 // t - latency on the 30 Hz grid. Writes <run_dir>/<name>.report: "checked <n>",
@@ -44,6 +48,13 @@ class Feeder : public aar::Node {
   void configure(aar::NodeContext& ctx) override {
     const auto& sc = ctx.scenario();
     plays_sensor_ = ctx.self().name.find("sensor") != std::string::npos;
+    plays_receiver_only_ = ctx.self().name.find("receiver") != std::string::npos;
+    V_ = sc.get<double>("tanker.speed_mps");
+    h_ = sc.get<double>("tanker.altitude_m");
+    const auto pb = sc.vec3("receivers[0].probe_b_m");
+    const auto fb = sc.vec3("receivers[0].forebody_b_m");
+    probe_b_ = Vector3d(pb[0], pb[1], pb[2]);
+    forebody_b_ = Vector3d(fb[0], fb[1], fb[2]);
     const auto a = sc.vec3("receivers[0].start_d_m");
     probe_ = Vector3d(a[0], a[1], a[2]);
     latency_ = sc.get<double>("receivers[0].sensor.latency_s");
@@ -51,8 +62,15 @@ class Feeder : public aar::Node {
     cmd_in_ = &ctx.input<aar::msg::GuidanceCommand>();
     cmd_in_->expect(1);
     ev_in_ = &ctx.input<aar::msg::DockingEvent>();
-    drogue_out_ = &ctx.output<aar::msg::DrogueState>();
     receiver_out_ = &ctx.output<aar::msg::ReceiverState>();
+    if (plays_receiver_only_) {
+      drogue_in_ = &ctx.input<aar::msg::DrogueState>();
+      drogue_in_->expect(1);
+      // nominal origin for the INIT sample: mount + hose at 20.5 deg (replaced at step 0)
+      origin_ = Vector3d(-10.0 - 15.0 * std::cos(0.3578), 0.0, 1.0 + 15.0 * std::sin(0.3578) - h_);
+      return;
+    }
+    drogue_out_ = &ctx.output<aar::msg::DrogueState>();
     if (plays_sensor_) {
       meas_out_ = &ctx.output<aar::msg::RelativeMeasurement>();
     } else {
@@ -67,7 +85,25 @@ class Feeder : public aar::Node {
     return bow * std::max(0.0, 1.0 - dx / 2.0) + Vector3d(0.0, 0.02 * std::sin(1.3 * t), 0.0);
   }
 
+  void publish_receiver(double t) {
+    aar::msg::ReceiverState rs;
+    rs.receiver_id(1);
+    rs.drogue_id(1);
+    const Vector3d origin = origin_ + Vector3d(V_ * (t - origin_t_), 0, 0);
+    const Vector3d probe_ned = origin + probe_;
+    const Vector3d cg = probe_ned - probe_b_;
+    rs.probe_d(m3(probe_));
+    rs.probe_ned(m3(probe_ned));
+    rs.position_ned(m3(cg));
+    rs.forebody_ned(m3(cg + forebody_b_));
+    rs.velocity_ned(m3(Vector3d(V_, 0, 0) + vel_));
+    rs.probe_velocity_ned(m3(Vector3d(V_, 0, 0) + vel_));
+    rs.airspeed(V_);
+    receiver_out_->write(rs);
+  }
+
   void publish(double t) {
+    if (plays_receiver_only_) return publish_receiver(t);
     drogue_ = drogue_at(t, probe_);
     truth_[static_cast<long>(std::lround(t / dt_))] = {probe_, drogue_};
     aar::msg::DrogueState ds;
@@ -161,6 +197,15 @@ class Feeder : public aar::Node {
       }
     }
     collect_events(s.k);
+    if (plays_receiver_only_) {
+      const auto& d = drogue_in_->at(1, s.k);
+      check_header(d.header(), s.k, "DrogueState");
+      origin_ = v3(d.origin_ned());
+      origin_t_ = s.t;
+      drogue_ = v3(d.position_d());
+      if (!drogue_.allFinite()) fail("DrogueState not finite");
+      vel_ = v3(c.probe_velocity_reference_d());
+    }
     // terminal truth: the first sample with drogue x - probe x <= 0 in each approach
     const Vector3d rel = drogue_ - probe_;
     if (c.phase() == aar::msg::PHASE_APPROACH) {
@@ -191,7 +236,10 @@ class Feeder : public aar::Node {
   }
 
  private:
-  bool plays_sensor_ = false;
+  bool plays_sensor_ = false, plays_receiver_only_ = false;
+  double V_ = 120.0, h_ = 3000.0, origin_t_ = 0.0;
+  Vector3d probe_b_, forebody_b_, origin_ = Vector3d::Zero(), vel_ = Vector3d::Zero();
+  aar::Input<aar::msg::DrogueState>* drogue_in_ = nullptr;
   double dt_ = 0.01, latency_ = 0.05, rate_ = 30.0;
   Vector3d probe_, drogue_;
   std::map<long, std::pair<Vector3d, Vector3d>> truth_;

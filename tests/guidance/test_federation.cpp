@@ -109,31 +109,41 @@ std::vector<Event> events_of(const std::string& report) {
 
 struct Federation {
   fs::path dir;
-  Proc master, sensor, guidance, feeder;
+  Proc master, sensor, guidance, feeder, tanker, atmo;
   bool with_sensor;
   bool finished = false;
   static constexpr int kSteps = 1500;  // 30 s at 0.02 s
 
-  Federation(const std::string& tag, int domain, bool real_sensor, int strategy)
+  // real_tanker: aar-tanker + aar-atmosphere (no turbulence) with the feeder as receiver.
+  Federation(const std::string& tag, int domain, bool real_sensor, int strategy,
+             bool real_tanker = false)
       : with_sensor(real_sensor) {
     dir = fs::temp_directory_path() / ("aar_sg_" + tag + "_" + std::to_string(getpid()));
     fs::remove_all(dir);
     fs::create_directories(dir);
-    const std::string feeder_name = real_sensor ? "feeder" : "feeder-sensor";
+    const std::string feeder_name =
+        real_tanker ? "feeder-receiver" : (real_sensor ? "feeder" : "feeder-sensor");
     const fs::path scen = dir / "scenario.yaml";
     std::ofstream(scen) << "name: sg-" << tag << "\n"
                         << "seed: 5\n"
-                        << "run: {dt_s: 0.02, duration_s: 30.0, domain: " << domain
+                        << "run: {dt_s: " << (real_tanker ? "0.01" : "0.02")
+                        << ", duration_s: " << (real_tanker ? "45.0" : "30.0") << ", domain: " << domain
                         << ", join_timeout_s: 20}\n"
+                        << "atmosphere: {turbulence: {level: none}}\n"
                         << "receivers:\n"
                         << "  - id: 1\n"
                         << "    drogue: 1\n"
-                        << "    start_d_m: [-4, 0, 0]\n"
+                        << "    start_d_m: " << (real_tanker ? "[-6, 0, 0]" : "[-4, 0, 0]") << "\n"
                         << "    sensor: {rate_hz: 30, latency_s: 0.06, dropout_probability: 0.05}\n"
-                        << "    guidance: {strategy: " << strategy
-                        << ", attempts: 2, kp: [0.8, 0.8, 0.8], standby_m: 3, observe_s: 2,"
-                        << " closing_speed_mps: 1.0, start_s: 2, cycle_s: 15}\n"
+                        << "    guidance: {strategy: " << strategy << ", kp: [0.8, 0.8, 0.8], "
+                        << (real_tanker ? "attempts: 1, standby_m: 5, observe_s: 5, closing_speed_mps: 0.8,"
+                                          " start_s: 10, cycle_s: 25, initial_value: true}\n"
+                                        : "attempts: 2, standby_m: 3, observe_s: 2, closing_speed_mps: 1.0,"
+                                          " start_s: 2, cycle_s: 15}\n")
                         << "participants:\n"
+                        << (real_tanker ? "  - {name: atmosphere, role: atmosphere}\n"
+                                          "  - {name: tanker, role: tanker}\n"
+                                        : "")
                         << (real_sensor ? "  - {name: sensor-1, role: sensor, vehicle_id: 1}\n" : "")
                         << "  - {name: guidance-1, role: guidance, vehicle_id: 1}\n"
                         << "  - {name: " << feeder_name << ", role: test, vehicle_id: 1}\n";
@@ -150,6 +160,12 @@ struct Federation {
     feeder = spawn(bin + "/aar-sg-feeder", with({"--name", feeder_name}));
     std::vector<Proc*> ps{&master, &guidance, &feeder};
     if (real_sensor) ps.push_back(&sensor);
+    if (real_tanker) {
+      tanker = spawn(bin + "/aar-tanker", with({"--name", "tanker"}));
+      atmo = spawn(bin + "/aar-atmosphere", with({"--name", "atmosphere"}));
+      ps.push_back(&tanker);
+      ps.push_back(&atmo);
+    }
     finished = wait_all(ps);
   }
   ~Federation() {
@@ -222,3 +238,25 @@ TEST(SensorGuidanceFederation, NanOrInvalidMeasurementsNeverReachTheLearningLaw)
   const std::string glog = slurp(f.dir / "guidance-1.log");
   EXPECT_NE(glog.find("flagged valid but not finite"), std::string::npos) << glog;
 }
+
+#ifdef AAR_HAVE_TANKER
+TEST(SensorGuidanceFederation, WithTheRealHoseDrogueTheEstimatorsFirstAttemptSucceeds) {
+  // GIVEN aar-tanker (20-link hose, bow wave of the receiver's forebody), aar-atmosphere
+  // (no turbulence), aar-sensor, aar-guidance (Strategy 1, initial value estimator on)
+  // and a perfectly tracking scripted receiver, THEN the first attempt's radial error is
+  // below R_C = 0.2 m (paper section 4.4: the estimate is close to the converged offset;
+  // without it this set-up misses by about 0.43 m), and the event matches the truth.
+  Federation f("hose", 173, true, 1, true);
+  ASSERT_TRUE(f.finished) << "federation did not finish; logs in " << f.dir;
+  EXPECT_EQ(f.tanker.status, 0) << slurp(f.dir / "tanker.log");
+  EXPECT_EQ(f.guidance.status, 0) << slurp(f.dir / "guidance-1.log");
+  EXPECT_EQ(f.feeder.status, 0) << slurp(f.dir / "feeder-receiver.log");
+  const std::string report = slurp(f.dir / "feeder-receiver.report");
+  EXPECT_NE(report.find("errors 0\n"), std::string::npos) << report;
+  const auto ev = events_of(report);
+  ASSERT_EQ(ev.size(), 1u) << report;
+  EXPECT_LT(std::hypot(ev[0].dy, ev[0].dz), 0.2) << report;
+  EXPECT_NEAR(ev[0].dy, ev[0].true_y, 0.03) << report;
+  EXPECT_NEAR(ev[0].dz, ev[0].true_z, 0.03) << report;
+}
+#endif
