@@ -157,3 +157,106 @@ TEST(Autopilot, StepFiguresOfEachClass) {
     EXPECT_LT(z.settle, bound.z_settle_s) << to_string(cls);
   }
 }
+
+// GIVEN a constant wind (3 m/s from the right, 2 m/s headwind, 1 m/s updraft)
+// WHEN the aircraft holds a fixed probe reference for 60 s
+// THEN the integral action removes the steady error (< 2 cm), though the wind starts
+// a transient of decimetres.
+TEST(Autopilot, SteadyWindErrorIsRemovedByIntegralAction) {
+  const F16ReceiverConfig c = paper_condition(Maneuverability::High);
+  F16Receiver r(c);
+  ReceiverInputs in = still_air(c);
+  in.wind_ned = {-2.0, -3.0, -1.0};
+  const Eigen::Vector3d p0 = c.start_probe_ned;
+  double max_err = 0, final_err = 0;
+  for (int k = 0; k < 6000; ++k) {
+    const double t = k * 0.01;
+    in.target_vel_ned = {120.0, 0.0, 0.0};
+    in.target_ned = p0 + Eigen::Vector3d(120.0 * t, 0.0, 0.0);
+    r.step(in, 0.01);
+    const Eigen::Vector3d e = r.outputs().probe_ned - (p0 + Eigen::Vector3d(120.0 * (t + 0.01), 0, 0));
+    max_err = std::max(max_err, e.norm());
+    if (k >= 5500) final_err = std::max(final_err, e.norm());
+  }
+  std::printf("wind: max error %.3f m, last 5 s %.4f m\n", max_err, final_err);
+  EXPECT_GT(max_err, 0.05);   // the wind does disturb the aircraft
+  EXPECT_LT(final_err, 0.02);
+  EXPECT_GT(std::abs(r.autopilot().integrals().y()), 1e-3);  // held by the integrators
+}
+
+// The guidance's approach: the reference closes at 0.8 m/s along x with the velocity fed
+// forward; 6 s after the ramp starts the along-track error is below 0.2 m (measured
+// 0.16 m: the engine lag and the slow x loop, no acceleration feed-forward).
+TEST(Autopilot, ApproachRampIsTrackedWithVelocityFeedForward) {
+  const F16ReceiverConfig c = paper_condition(Maneuverability::Medium);
+  F16Receiver r(c);
+  ReceiverInputs in = still_air(c);
+  const Eigen::Vector3d p0 = c.start_probe_ned;
+  double max_lag = 0;
+  for (int k = 0; k < 1500; ++k) {
+    const double t = k * 0.01;
+    const double closing = t < 2.0 ? 0.0 : 0.8;
+    const double xr = t < 2.0 ? 0.0 : 0.8 * (t - 2.0);
+    in.target_vel_ned = {120.0 + closing, 0.0, 0.0};
+    in.target_ned = p0 + Eigen::Vector3d(120.0 * t + xr, 0.0, 0.0);
+    r.step(in, 0.01);
+    if (t > 8.0) {
+      const double tt = t + 0.01;
+      const double xref = 120.0 * tt + 0.8 * (tt - 2.0);
+      max_lag = std::max(max_lag, std::abs(r.outputs().probe_ned.x() - p0.x() - xref));
+    }
+  }
+  std::printf("approach: max along-track error after 6 s of ramp %.3f m\n", max_lag);
+  EXPECT_LT(max_lag, 0.2);
+}
+
+// Strategy 2: the probe follows the drogue's oscillation (period 4 s, 0.3 m in y and z,
+// reference and velocity from the drogue). High class: the probe's oscillation amplitude
+// is that of the drogue within -30 %/+60 % in y, +100 % in z (measured +50 % in y, +94 %
+// in z incl. the bank coupling from y; the command filter
+// and the inner loop peak near 1.6 rad/s); the error is reported, not bounded (it is of
+// the order of the amplitude: phase lag; acceleration feed-forward would be needed).
+TEST(Autopilot, HighClassFollowsDrogueOscillation) {
+  const F16ReceiverConfig c = paper_condition(Maneuverability::High);
+  F16Receiver r(c);
+  ReceiverInputs in = still_air(c);
+  const Eigen::Vector3d p0 = c.start_probe_ned;
+  const double w = 2.0 * M_PI / 4.0, a = 0.3;
+  double max_err_y = 0, max_err_z = 0, amp_y = 0, amp_z = 0;
+  for (int k = 0; k < 3000; ++k) {
+    const double t = k * 0.01;
+    in.target_ned = p0 + Eigen::Vector3d(120.0 * t, a * std::sin(w * t), a * std::sin(w * t + 1.0));
+    in.target_vel_ned = {120.0, a * w * std::cos(w * t), a * w * std::cos(w * t + 1.0)};
+    r.step(in, 0.01);
+    if (t > 10.0) {
+      const double tt = t + 0.01;
+      const auto o = r.outputs();
+      amp_y = std::max(amp_y, std::abs(o.probe_ned.y() - p0.y()));
+      amp_z = std::max(amp_z, std::abs(o.probe_ned.z() - p0.z()));
+      max_err_y = std::max(max_err_y, std::abs(o.probe_ned.y() - p0.y() - a * std::sin(w * tt)));
+      max_err_z = std::max(max_err_z, std::abs(o.probe_ned.z() - p0.z() - a * std::sin(w * tt + 1.0)));
+    }
+  }
+  std::printf("drogue oscillation 0.3 m, 4 s: probe amplitude y %.3f z %.3f m; max error y %.3f m, z %.3f m\n",
+              amp_y, amp_z, max_err_y, max_err_z);
+  EXPECT_GT(amp_y, 0.7 * a);
+  EXPECT_LT(amp_y, 1.6 * a);
+  EXPECT_GT(amp_z, 0.7 * a);
+  EXPECT_LT(amp_z, 2.0 * a);  // z also carries the bank-induced coupling from y (~0.15 m)
+}
+
+// Per-step cost: the federation runs 100 Hz for minutes. Counted in right-hand-side
+// evaluations (not wall time): a few tens per 10 ms step.
+TEST(F16Receiver, StepCostIsAFewTensOfRhsEvaluations) {
+  const F16ReceiverConfig c = paper_condition(Maneuverability::High);
+  F16Receiver r(c);
+  ReceiverInputs in = still_air(c);
+  in.wind_ned = {0.5, 1.0, -0.3};
+  in.turb_pqr = {0.01, -0.005, 0.002};
+  for (int k = 0; k < 500; ++k) {
+    in.target_ned = c.start_probe_ned + Eigen::Vector3d(120.0 * k * 0.01, 0.5, -0.5);
+    in.target_vel_ned = {120.0, 0, 0};
+    r.step(in, 0.01);
+  }
+  EXPECT_LT(r.rhs_evaluations() / 500.0, 60.0);
+}

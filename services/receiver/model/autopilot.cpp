@@ -5,6 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
 
 #include "riccati.h"
 
@@ -40,7 +43,7 @@ AutopilotWeights class_weights(Maneuverability /*m*/) {
   // 3000 m: well damped under the actuator rate limits); the class sets the command
   // filter bandwidth. Structure and state order are the authors' (MODELS.md).
   AutopilotWeights w;
-  w.q_lon << 4, 100, 30, 1, 30, 100, 0, 0, 1, 10;
+  w.q_lon << 4, 100, 30, 10, 30, 100, 0, 0, 0.3, 10;
   w.r_lon << 50, 300;
   w.q_lat << 100, 5, 10, 400, 2, 200, 0, 0, 3;
   w.r_lat << 100, 100;
@@ -145,6 +148,11 @@ ProbeAutopilot::ProbeAutopilot(const F16Model& m, const TrimResult& trim, const 
   rhs(zY, 1) = 1.0;
   rhs(zH, 2) = 1.0;
   const Eigen::MatrixXd sol = M.completeOrthogonalDecomposition().solve(rhs);
+  if (std::getenv("AAR_AP_DEBUG")) {
+    std::fprintf(stderr, "ff residual %g rank %ld\n", (M * sol - rhs).norm(),
+                 (long)M.completeOrthogonalDecomposition().rank());
+    std::cerr << "sol^T\n" << sol.transpose() << "\n";
+  }
   n_ff_ = Eigen::MatrixXd::Zero(20, 3);
   for (int j = 0; j < 13; ++j) n_ff_.row(np[j]) = sol.row(j);
   for (int j = 0; j < 4; ++j) n_ff_.row(16 + j) = sol.row(13 + j);
@@ -159,7 +167,11 @@ Eigen::VectorXcd ProbeAutopilot::closed_loop_poles_lat() const {
 
 Controls ProbeAutopilot::command(const StateVec& x, const Wind& wind, const Eigen::Vector3d& target_in,
                                  const Eigen::Vector3d& target_vel_in, double dt) {
-  const Vec16 z = design_state(x, wind);
+  // Inertial (ground-relative) V, alpha, beta are fed back (an INS, not air data): a
+  // sudden wind is then a force disturbance that the integrals remove, instead of a
+  // sideslip step that drives the surfaces into their rate limits.
+  (void)wind;
+  const Vec16 z = design_state(x, Wind{});
   // Command filter (second order per axis, with the reference velocity fed forward):
   //   r_f'' = w^2 (r - r_f) + 2 zeta w (r' - r_f'); starts at the probe, at rest relative
   //   to the reference. Its output (r_f, r_f') is what the loop tracks.
@@ -168,17 +180,25 @@ Controls ProbeAutopilot::command(const StateVec& x, const Wind& wind, const Eige
     rf_vel_ = target_vel_in;
     rf_init_ = true;
   }
+  // The filter is propagated as its deviation e = r_f - r from the reference moving at
+  // constant velocity over the step (exact for ramps): e'' = -w^2 e - 2 zeta w e'.
+  Eigen::Vector3d e_f = rf_pos_ - target_in, ed_f = rf_vel_ - target_vel_in;
   const Eigen::Vector3d target_ned = rf_pos_;
   const Eigen::Vector3d target_vel_ned = rf_vel_;
   {
-    const int nsub = 5;
-    const double h = dt / nsub;
-    for (int i = 0; i < nsub; ++i) {
-      const Eigen::Vector3d acc = w_ref_ * w_ref_ * (target_in - rf_pos_) +
-                                  2.0 * z_ref_ * w_ref_ * (target_vel_in - rf_vel_);
-      rf_vel_ += h * acc;
-      rf_pos_ += h * rf_vel_;
+    const int nsub = 4;
+    const double h = dt / nsub, w2 = w_ref_ * w_ref_, c = 2.0 * z_ref_ * w_ref_;
+    auto f = [&](const Eigen::Vector3d& e, const Eigen::Vector3d& ed) { return Eigen::Vector3d(-w2 * e - c * ed); };
+    for (int i = 0; i < nsub; ++i) {  // RK4
+      const Eigen::Vector3d k1e = ed_f, k1v = f(e_f, ed_f);
+      const Eigen::Vector3d k2e = ed_f + 0.5 * h * k1v, k2v = f(e_f + 0.5 * h * k1e, k2e);
+      const Eigen::Vector3d k3e = ed_f + 0.5 * h * k2v, k3v = f(e_f + 0.5 * h * k2e, k3e);
+      const Eigen::Vector3d k4e = ed_f + h * k3v, k4v = f(e_f + h * k3e, k4e);
+      e_f += h / 6.0 * (k1e + 2 * k2e + 2 * k3e + k4e);
+      ed_f += h / 6.0 * (k1v + 2 * k2v + 2 * k3v + k4v);
     }
+    rf_pos_ = target_in + target_vel_in * dt + e_f;
+    rf_vel_ = target_vel_in + ed_f;
   }
   // Target velocity relative to the trim velocity, design axes (N, E, up).
   const Eigen::Vector3d dv(target_vel_ned.x() - v_trim_ned_.x(), target_vel_ned.y() - v_trim_ned_.y(),

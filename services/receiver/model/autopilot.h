@@ -15,7 +15,7 @@
 // (Q_lon = diag(4,10,10,1,10,10,0,0,1,3), R_lon = diag(50,50); Q_lat = diag(10,2,4,4,2,2,
 // 0,0,4), R_lat = diag(500,500)) gave, in these units on this model, 41 % overshoot in y
 // and a rate-limit-driven divergence (elevator limit cycle) for a 1 m step in z, so they
-// were re-tuned on the nonlinear model: Q_lon = diag(4,100,30,1,30,100,0,0,1,10),
+// were re-tuned on the nonlinear model: Q_lon = diag(4,100,30,10,30,100,0,0,0.3,10),
 // R_lon = diag(50,300); Q_lat = diag(100,5,10,400,2,200,0,0,3), R_lat = diag(100,100).
 // Riccati equations are solved by riccati.h (sign function + Newton-Kleinman).
 //
@@ -28,7 +28,9 @@
 // (dz_ss, du_ss) = N v is the steady state of the linear model flying the filtered target
 // velocity v - v_trim (beta_ss = 0, coordinated); the position error fed back is clamped
 // to +-max_position_error per axis, the integrals to +-max_integral (anti-windup).
-// Air-relative V, alpha, beta are fed back (so a steady wind is removed by the integrals).
+// Inertial (ground-relative) V, alpha, beta are fed back (an INS): with air-relative ones a
+// 3 m/s crosswind appearing at once drove the surfaces into their limits; this way a
+// wind is a force disturbance and its steady error is removed by the integrals.
 //
 // Maneuverability classes at 120 m/s, 3000 m (ISA), xcg 0.35; 1 m probe steps on the
 // nonlinear model (tests/receiver/test_autopilot.cpp prints them; rise 10-90 %,
