@@ -1,5 +1,5 @@
 add_executable(test_receiver_model
-  test_f16.cpp test_autopilot.cpp)
+  test_f16.cpp test_autopilot.cpp test_reduced.cpp)
 target_link_libraries(test_receiver_model PRIVATE aar_receiver_model nlohmann_json::nlohmann_json
   GTest::gtest_main)
 target_compile_definitions(test_receiver_model PRIVATE
