@@ -1,0 +1,185 @@
+#include "node.h"
+
+#include <cmath>
+#include <string>
+
+#include "aar/physics/isa.h"
+#include "f16_receiver.h"
+#include "reduced_receiver.h"
+
+namespace aar::receiver {
+
+namespace {
+msg::Vec3 to_msg(const Eigen::Vector3d& v) {
+  msg::Vec3 m;
+  m.x(v.x());
+  m.y(v.y());
+  m.z(v.z());
+  return m;
+}
+Eigen::Vector3d from_msg(const msg::Vec3& m) { return {m.x(), m.y(), m.z()}; }
+Eigen::Vector3d vec(const Scenario& sc, const std::string& k) {
+  const auto a = sc.vec3(k);
+  return {a[0], a[1], a[2]};
+}
+}  // namespace
+
+void ReceiverNode::configure(NodeContext& ctx) {
+  const Scenario& sc = ctx.scenario();
+  log_ = &ctx.log();
+  id_ = ctx.self().vehicle_id;
+  const size_t i = sc.receiver_index(id_);
+  const std::string r = "receivers[" + std::to_string(i) + "].";
+  drogue_id_ = static_cast<uint16_t>(sc.get<int>(r + "drogue"));
+  const size_t j = sc.drogue_index(drogue_id_);
+  const std::string d = "tanker.drogues[" + std::to_string(j) + "].";
+  speed_ = sc.get<double>("tanker.speed_mps");
+  const double h = sc.get<double>("tanker.altitude_m");
+  ref_limit_ = sc.get<double>(r + "reference_limit_m");
+  vel_limit_ = sc.get<double>(r + "velocity_limit_mps");
+  const double theta0 = 20.5 * M_PI / 180.0;  // paper Table 1 equilibrium hose angle
+  const double lh = sc.get<double>(d + "hose_length_m");
+  nominal_origin_ = Eigen::Vector3d(0.0, 0.0, -h) + vec(sc, d + "mount_m") +
+                    lh * Eigen::Vector3d(-std::cos(theta0), 0.0, std::sin(theta0));
+  start_d_ = vec(sc, r + "start_d_m");
+  ref_d_ = start_d_;
+  const Eigen::Vector3d start_probe = nominal_origin_ + start_d_;
+  const std::string model = sc.get<std::string>(r + "model");
+  const Maneuverability cls = parse_maneuverability(sc.get<std::string>(r + "maneuverability"));
+  const aar::physics::IsaState isa = aar::physics::isa(h);
+  try {
+    if (model == "f16") {
+      F16ReceiverConfig c;
+      const std::string df = sc.get<std::string>(r + "data_file");
+      if (!df.empty()) c.data_file = df;
+      c.xcg = sc.get<double>(r + "xcg");
+      c.speed_mps = speed_;
+      c.altitude_m = h;
+      c.air = {isa.density, isa.speed_of_sound};
+      c.probe_b = vec(sc, r + "probe_b_m");
+      c.forebody_b = vec(sc, r + "forebody_b_m");
+      c.start_probe_ned = start_probe;
+      c.autopilot.cls = cls;
+      c.autopilot.max_position_error = sc.get<double>(r + "autopilot.max_position_error_m");
+      c.autopilot.max_integral = sc.get<double>(r + "autopilot.max_integral_ms");
+      const double bw = sc.get<double>(r + "autopilot.reference_bandwidth_rad_s");
+      if (bw > 0.0) {
+        c.autopilot.custom_reference_model = true;
+        c.autopilot.reference_bandwidth = bw;
+      }
+      c.rtol = sc.get<double>(r + "autopilot.rtol");
+      model_ = std::make_unique<F16Receiver>(c);
+    } else {
+      ReducedConfig c;
+      const double bw = sc.get<double>(r + "reduced.bandwidth_rad_s");
+      c.bandwidth = bw > 0.0 ? bw : class_reference_bandwidth(cls);
+      c.damping = sc.get<double>(r + "reduced.damping");
+      c.offset_ned = vec(sc, r + "reduced.offset_m");
+      c.sigma = vec(sc, r + "reduced.noise_sigma_m");
+      c.bound = vec(sc, r + "reduced.noise_bound_m");
+      c.tau = sc.get<double>(r + "reduced.noise_tau_s");
+      c.seed = sc.get<uint64_t>(r + "reduced.seed");
+      c.probe_b = vec(sc, r + "probe_b_m");
+      c.forebody_b = vec(sc, r + "forebody_b_m");
+      c.start_probe_ned = start_probe;
+      c.start_vel_ned = {speed_, 0.0, 0.0};
+      model_ = std::make_unique<ReducedReceiver>(c);
+      ctx.log().info("receiver {}: seed {}reduced.seed = {}", id_, r, c.seed);
+    }
+  } catch (const ScenarioError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw ScenarioError(sc.origin() + ": " + r + "*: receiver " + std::to_string(id_) + ": " + e.what());
+  }
+  ctx.log().info("receiver {} (drogue {}): {}", id_, drogue_id_, model_->describe());
+  ctx.log().info("receiver {}: start probe at [{:.3f}, {:.3f}, {:.3f}] m NED ({} from the nominal drogue)",
+                 id_, start_probe.x(), start_probe.y(), start_probe.z(), r + "start_d_m");
+  wind_in_ = &ctx.input<msg::WindSample>();
+  wind_in_->expect(wind_key(msg::BODY_RECEIVER, id_));
+  cmd_in_ = &ctx.input<msg::GuidanceCommand>();
+  cmd_in_->expect(id_);
+  drogue_in_ = &ctx.input<msg::DrogueState>();
+  drogue_in_->expect(drogue_id_);
+  out_ = &ctx.output<msg::ReceiverState>();
+}
+
+void ReceiverNode::publish(const Eigen::Vector3d& origin_ned) {
+  const ReceiverOutputs o = model_->outputs();
+  msg::ReceiverState m;
+  m.receiver_id(id_);
+  m.drogue_id(drogue_id_);
+  m.position_ned(to_msg(o.cg_ned));
+  m.velocity_ned(to_msg(o.vel_ned));
+  m.euler(to_msg(o.euler));
+  m.body_rates(to_msg(o.pqr));
+  m.airspeed(o.airspeed);
+  m.alpha(o.alpha);
+  m.beta(o.beta);
+  m.probe_ned(to_msg(o.probe_ned));
+  m.probe_velocity_ned(to_msg(o.probe_vel_ned));
+  m.forebody_ned(to_msg(o.forebody_ned));
+  m.probe_d(to_msg(o.probe_ned - origin_ned));
+  m.throttle(o.throttle);
+  m.surfaces(to_msg(o.surfaces));
+  out_->write(m);
+}
+
+void ReceiverNode::initialize(NodeContext& /*ctx*/) { publish(nominal_origin_); }
+
+void ReceiverNode::step(NodeContext& ctx, const StepInfo& s) {
+  const msg::WindSample& w = wind_in_->at(wind_key(msg::BODY_RECEIVER, id_), s.k);
+  if (w.points().empty())
+    throw InputError("receiver " + std::to_string(id_) + ": WindSample(BODY_RECEIVER) stamped " +
+                     std::to_string(s.k) + " has no point");
+  const msg::WindPoint& p = w.points()[0];
+  ReceiverInputs in;
+  in.wind_ned = from_msg(p.wind_ned());
+  in.turb_pqr = from_msg(p.turb_rates());
+  in.density = p.density();
+  in.speed_of_sound = p.speed_of_sound();
+  if (!in.wind_ned.allFinite() || !in.turb_pqr.allFinite() || !(in.density > 0.01 && in.density < 2.0) ||
+      !(in.speed_of_sound > 200.0 && in.speed_of_sound < 400.0))
+    throw InputError("receiver " + std::to_string(id_) + ": WindSample(BODY_RECEIVER) stamped " +
+                     std::to_string(s.k) + " is not finite or out of range (density " +
+                     std::to_string(in.density) + " kg/m^3, speed of sound " +
+                     std::to_string(in.speed_of_sound) + " m/s)");
+  const msg::DrogueState& d = drogue_in_->at(drogue_id_, s.k);
+  const Eigen::Vector3d origin = from_msg(d.origin_ned());
+  if (!origin.allFinite())
+    throw InputError("receiver " + std::to_string(id_) + ": DrogueState " + std::to_string(drogue_id_) +
+                     " stamped " + std::to_string(s.k) + " has a non-finite origin_ned");
+  const msg::GuidanceCommand& g = cmd_in_->at(id_, s.k);
+  const Eigen::Vector3d ref = from_msg(g.probe_reference_d()), vel = from_msg(g.probe_velocity_reference_d());
+  if (ref.allFinite() && vel.allFinite() && ref.norm() <= ref_limit_ && vel.norm() <= vel_limit_) {
+    if (refusing_)
+      ctx.log().info("receiver {}: step {}: valid reference again after {} refused", id_, s.k, refused_);
+    refusing_ = false;
+    ref_d_ = ref;
+    ref_vel_d_ = vel;
+  } else {
+    ++refused_;
+    if (!refusing_ || refused_ % 100 == 0)
+      ctx.log().warn("receiver {}: step {}: GuidanceCommand refused: reference [{}, {}, {}] m, velocity "
+                     "[{}, {}, {}] m/s (limits {} m, {} m/s, finite); keeping the last valid reference "
+                     "[{:.3f}, {:.3f}, {:.3f}] m ({} refused so far)",
+                     id_, s.k, ref.x(), ref.y(), ref.z(), vel.x(), vel.y(), vel.z(), ref_limit_, vel_limit_,
+                     ref_d_.x(), ref_d_.y(), ref_d_.z(), refused_);
+    refusing_ = true;
+  }
+  const Eigen::Vector3d v_origin(speed_, 0.0, 0.0);
+  in.target_ned = origin + ref_d_;
+  in.target_vel_ned = v_origin + ref_vel_d_;
+  try {
+    model_->step(in, s.dt);
+  } catch (const std::exception& e) {
+    throw InputError("receiver " + std::to_string(id_) + ": step " + std::to_string(s.k) + ": " + e.what());
+  }
+  publish(origin + v_origin * s.dt);
+}
+
+void ReceiverNode::finish(NodeContext& ctx, bool completed) {
+  ctx.log().info("receiver {}: {} run; {} guidance references refused", id_,
+                 completed ? "completed" : "aborted", refused_);
+}
+
+}  // namespace aar::receiver
