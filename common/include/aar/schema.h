@@ -43,6 +43,9 @@ std::vector<Param> receivers_section();   // receivers[]: airframe, autopilot, r
 std::vector<Param> sensor_section();      // receivers[].sensor
 std::vector<Param> guidance_section();    // receivers[].guidance
 std::vector<Param> participants_section();// explicit roster for test federations
+std::vector<Param> recorder_section();    // recorder (schema_recorder.cpp)
+std::vector<Param> security_section();    // DDS Security (schema_security.cpp)
+std::vector<Param> deployment_section();  // placement of services on hosts (schema_deployment.cpp)
 
 /// Every declared parameter.
 const std::vector<Param>& all();
