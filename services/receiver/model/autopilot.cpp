@@ -5,9 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
-#include <cstdio>
-#include <cstdlib>
-#include <iostream>
 
 #include "riccati.h"
 
@@ -148,11 +145,8 @@ ProbeAutopilot::ProbeAutopilot(const F16Model& m, const TrimResult& trim, const 
   rhs(zY, 1) = 1.0;
   rhs(zH, 2) = 1.0;
   const Eigen::MatrixXd sol = M.completeOrthogonalDecomposition().solve(rhs);
-  if (std::getenv("AAR_AP_DEBUG")) {
-    std::fprintf(stderr, "ff residual %g rank %ld\n", (M * sol - rhs).norm(),
-                 (long)M.completeOrthogonalDecomposition().rank());
-    std::cerr << "sol^T\n" << sol.transpose() << "\n";
-  }
+  if (!((M * sol - rhs).norm() < 1e-8))
+    throw std::runtime_error("autopilot: the velocity feed-forward of the design model has no solution");
   n_ff_ = Eigen::MatrixXd::Zero(20, 3);
   for (int j = 0; j < 13; ++j) n_ff_.row(np[j]) = sol.row(j);
   for (int j = 0; j < 4; ++j) n_ff_.row(16 + j) = sol.row(13 + j);
