@@ -32,15 +32,22 @@ Runtime::Runtime(const Scenario& scenario, const RosterEntry& self, const std::f
     : scenario_(scenario), self_(self), run_dir_(run_dir), log_(std::move(log)), dds_(dds) {}
 
 Runtime::~Runtime() {
-  for (auto& in : inputs_) {
-    if (in->reader) waitset_.detach_condition(in->reader->get_statuscondition());
+  // Detach and delete the read conditions before the readers go (Debian's Fast DDS
+  // asserts on readers deleted with read conditions left).
+  for (auto& [reader, cond] : read_conditions_) {
+    waitset_.detach_condition(*cond);
+    reader->delete_readcondition(cond);
   }
 }
 
 void Runtime::attach_reader(dds::DataReader* r) {
-  auto& sc = r->get_statuscondition();
-  sc.set_enabled_statuses(dds::StatusMask::data_available());
-  waitset_.attach_condition(sc);
+  // A ReadCondition on any sample state is level-triggered: it stays true while the
+  // reader holds samples, so no wake-up is lost between a take() and the next wait()
+  // (a data_available StatusCondition can be reset by a take that raced a new sample).
+  auto* cond = r->create_readcondition(dds::ANY_SAMPLE_STATE, dds::ANY_VIEW_STATE, dds::ANY_INSTANCE_STATE);
+  if (!cond) throw DdsError("cannot create a read condition on " + r->get_topicdescription()->get_name());
+  waitset_.attach_condition(*cond);
+  read_conditions_.emplace_back(r, cond);
 }
 
 namespace {

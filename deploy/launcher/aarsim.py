@@ -51,6 +51,7 @@ def run_one(build, scenario, out_dir=None, domain=None, quiet=False, plots=True,
         print("\naar run: interrupted; processes stopped", file=sys.stderr)
         return 130, run_dir, None
     (run_dir / "exit_codes.json").write_text(json.dumps(codes, indent=1) + "\n")
+    (run_dir / "cpu_seconds.json").write_text(json.dumps(fed.cpu_s, indent=1) + "\n")
     failure = fed.first_failure(codes)
     summary = None
     try:

@@ -156,18 +156,34 @@ class Federation:
             if self.show_progress and sys.stderr.isatty():
                 sys.stderr.write("\n")
         codes = {}
+        self.cpu_s = {}
         deadline = time.monotonic() + 10.0
         for name, (p, e) in self.procs.items():
-            try:
-                p.wait(timeout=max(0.1, deadline - time.monotonic()))
-            except subprocess.TimeoutExpired:
-                os.killpg(p.pid, signal.SIGKILL)
-                p.wait()
-            codes[name] = p.returncode
+            code, ru = self._reap(p, deadline)
+            codes[name] = code
+            if ru is not None:
+                self.cpu_s[name] = ru.ru_utime + ru.ru_stime
         if mlog:
             mlog.close()
         self.wall = time.monotonic() - self.t0
         return codes
+
+    @staticmethod
+    def _reap(p, deadline):
+        """Wait for a child, with its resource usage (CPU time per process)."""
+        while True:
+            if p.returncode is not None:
+                return p.returncode, None
+            pid, status, ru = os.wait4(p.pid, os.WNOHANG)
+            if pid == p.pid:
+                p.returncode = os.waitstatus_to_exitcode(status)
+                return p.returncode, ru
+            if time.monotonic() > deadline:
+                os.killpg(p.pid, signal.SIGKILL)
+                pid, status, ru = os.wait4(p.pid, 0)
+                p.returncode = os.waitstatus_to_exitcode(status)
+                return p.returncode, ru
+            time.sleep(0.01)
 
     def kill(self):
         for name, (p, e) in self.procs.items():

@@ -29,9 +29,15 @@ TimeMaster::TimeMaster(const Scenario& sc, const RosterEntry& self, std::shared_
   done_reader_ = dds_.reader<msg::StepDone>(qos::done_reader);
   tick_writer_ = dds_.writer<msg::Tick>(qos::control_writer);
   for (auto* r : {join_reader_, done_reader_}) {
+    // Data: level-triggered read conditions (no lost wake-ups); status changes: the
+    // status condition.
+    auto* rc = r->create_readcondition(dds::ANY_SAMPLE_STATE, dds::ANY_VIEW_STATE, dds::ANY_INSTANCE_STATE);
+    if (!rc) throw DdsError("cannot create a read condition");
+    waitset_.attach_condition(*rc);
+    read_conditions_.emplace_back(r, rc);
     auto& c = r->get_statuscondition();
-    dds::StatusMask mask = dds::StatusMask::data_available();
-    mask << dds::StatusMask::liveliness_changed() << dds::StatusMask::subscription_matched();
+    dds::StatusMask mask = dds::StatusMask::liveliness_changed();
+    mask << dds::StatusMask::subscription_matched();
     c.set_enabled_statuses(mask);
     waitset_.attach_condition(c);
   }
@@ -47,6 +53,10 @@ TimeMaster::TimeMaster(const Scenario& sc, const RosterEntry& self, std::shared_
 
 TimeMaster::~TimeMaster() {
   for (auto* r : {join_reader_, done_reader_}) waitset_.detach_condition(r->get_statuscondition());
+  for (auto& [r, rc] : read_conditions_) {
+    waitset_.detach_condition(*rc);
+    r->delete_readcondition(rc);
+  }
 }
 
 std::string TimeMaster::describe(const Peer& p) const {
@@ -239,6 +249,9 @@ int TimeMaster::run() {
   log_->info("summary: {} steps, simulated {:.3f} s, wall {:.3f} s, {:.1f} steps/s, real-time factor {:.2f}, "
              "{} re-grants",
              end, end * sc_.dt(), wall, end / wall, end * sc_.dt() / wall, regrants_);
+  for (auto& [i, p] : peers_)
+    log_->info("time in step functions: {:<14} {:8.1f} us per step on average", p.entry.name,
+               p.wall_step_s / std::max<uint32_t>(end, 1) * 1e6);
   if (!step_us_.empty()) {
     std::sort(step_us_.begin(), step_us_.end());
     log_->info("step times: median {:.1f} us, p99 {:.1f} us, max {:.1f} us over {} steps",

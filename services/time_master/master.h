@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include <fastdds/dds/subscriber/ReadCondition.hpp>
+
 #include "aar/dds.h"
 #include "aar/scenario.h"
 
@@ -50,6 +52,7 @@ class TimeMaster {
   dds::DataReader* done_reader_;
   dds::DataWriter* tick_writer_;
   dds::WaitSet waitset_;
+  std::vector<std::pair<dds::DataReader*, dds::ReadCondition*>> read_conditions_;
   std::map<uint16_t, Peer> peers_;
   uint32_t current_step_ = 0;
   bool stopping_ = false;

@@ -6,6 +6,8 @@
 #include <typeindex>
 #include <vector>
 
+#include <fastdds/dds/subscriber/ReadCondition.hpp>
+
 #include "aar/dds.h"
 
 namespace aar::detail {
@@ -154,6 +156,7 @@ class Runtime {
   std::map<std::type_index, std::pair<InputBase*, std::shared_ptr<void>>> inputs_by_type_;
   std::map<std::type_index, std::pair<OutputBase*, std::shared_ptr<void>>> outputs_by_type_;
   dds::WaitSet waitset_;
+  std::vector<std::pair<dds::DataReader*, dds::ReadCondition*>> read_conditions_;
   uint32_t out_step_ = 0;
   bool writing_allowed_ = false;
   friend class RuntimeLoop;

@@ -1,0 +1,21 @@
+# The default run: the paper's Table 1 condition (3000 m, 120 m/s, KC-135-like tanker,
+# 20-link hose), the nonlinear F-16 receiver, ILC Strategy 2, light turbulence
+# (MIL-F-8785C 1e-2), bow wave and tanker wake on, five docking attempts.
+name: default
+description: Table 1 condition, F-16, Strategy 2, light turbulence, bow wave and wake, 5 attempts
+seed: 1
+run: {dt_s: 0.01, duration_s: 260}
+atmosphere:
+  turbulence: {level: light}
+  wake: {enabled: true}
+tanker:
+  speed_mps: 120
+  altitude_m: 3000
+  bow_wave: true
+  drogues: [{id: 1}]
+receivers:
+  - id: 1
+    drogue: 1
+    model: f16
+    maneuverability: high
+    guidance: {strategy: 2, attempts: 5, initial_value: false}
