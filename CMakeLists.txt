@@ -34,6 +34,12 @@ set(AAR_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 set(AAR_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/deploy/data)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
+# Install layout (cmake --install BUILD --prefix P): lib/, include/aar/, bin/,
+# share/aarsim/{idl,qos,data}, lib/cmake/aarsim/. Installed binaries find the installed
+# libraries next to them; the build tree is unchanged.
+include(GNUInstallDirs)
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+
 add_subdirectory(idl)
 add_subdirectory(common)
 
@@ -50,6 +56,31 @@ foreach(_d ${_aar_service_dirs})
     add_subdirectory(${_d})
   endif()
 endforeach()
+
+# ---- Installed SDK and services ------------------------------------------------------
+# Component "sdk": what a third-party module needs (find_package(aarsim) ->
+# aarsim::sdk): IDL, type library, aar_common, headers, QoS profiles, data, aar-scenario.
+# Component "runtime": the service executables.
+foreach(_t aar_time_master aar_test_participant aar_atmosphere aar_tanker aar_receiver aar_sensor
+        aar_guidance)
+  if(TARGET ${_t})
+    install(TARGETS ${_t} COMPONENT runtime RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  endif()
+endforeach()
+install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/deploy/qos/ DESTINATION ${CMAKE_INSTALL_DATADIR}/aarsim/qos
+  COMPONENT sdk FILES_MATCHING PATTERN "*.xml")
+install(DIRECTORY ${AAR_DATA_DIR}/ DESTINATION ${CMAKE_INSTALL_DATADIR}/aarsim/data COMPONENT sdk)
+include(CMakePackageConfigHelpers)
+set(AAR_CMAKE_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/aarsim)
+install(EXPORT aarsimTargets NAMESPACE aarsim:: DESTINATION ${AAR_CMAKE_INSTALL_DIR} COMPONENT sdk)
+configure_package_config_file(${CMAKE_CURRENT_SOURCE_DIR}/common/cmake/aarsimConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/aarsimConfig.cmake
+  INSTALL_DESTINATION ${AAR_CMAKE_INSTALL_DIR}
+  PATH_VARS CMAKE_INSTALL_DATADIR CMAKE_INSTALL_INCLUDEDIR CMAKE_INSTALL_BINDIR)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/aarsimConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/aarsimConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/aarsimConfigVersion.cmake
+  DESTINATION ${AAR_CMAKE_INSTALL_DIR} COMPONENT sdk)
 
 if(AAR_BUILD_TESTS)
   enable_testing()

@@ -26,3 +26,21 @@ target_link_libraries(aar_scenario PRIVATE aar_common)
 add_executable(aar_bench_barrier tools/bench_barrier.cpp)
 set_target_properties(aar_bench_barrier PROPERTIES OUTPUT_NAME aar-bench-barrier)
 target_link_libraries(aar_bench_barrier PRIVATE aar_common)
+
+# Installed SDK (component "sdk"): aar_physics (static, linked by aar_common), aar_common,
+# the headers, and aar_sdk = everything a third-party module links (aarsim::sdk).
+add_library(aar_sdk INTERFACE)
+add_library(aar::sdk ALIAS aar_sdk)
+target_link_libraries(aar_sdk INTERFACE aar_common aar_idl)
+target_include_directories(aar_physics PUBLIC $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_include_directories(aar_common PUBLIC $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+set_target_properties(aar_physics PROPERTIES EXPORT_NAME physics)
+set_target_properties(aar_common PROPERTIES EXPORT_NAME common)
+set_target_properties(aar_sdk PROPERTIES EXPORT_NAME sdk)
+install(TARGETS aar_physics aar_common aar_sdk EXPORT aarsimTargets COMPONENT sdk
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/include/aar DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+  COMPONENT sdk FILES_MATCHING PATTERN "*.h")
+install(TARGETS aar_scenario COMPONENT sdk RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

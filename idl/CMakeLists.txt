@@ -25,3 +25,18 @@ target_include_directories(aar_idl PUBLIC
   $<BUILD_INTERFACE:${_gen_dir}>)
 target_link_libraries(aar_idl PUBLIC fastcdr fastrtps)
 target_compile_options(aar_idl PRIVATE -Wno-unused-parameter -Wno-unused-variable)
+
+# Installed SDK (component "sdk"; see common/cmake/aarsimConfig.cmake.in): the IDL files
+# themselves (other vendors generate their own types from them), the generated headers
+# and the type library. Installed consumers include "aar.h" from include/aar/msg.
+target_include_directories(aar_idl PUBLIC
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/aar/msg>)
+set_target_properties(aar_idl PROPERTIES EXPORT_NAME idl)
+install(TARGETS aar_idl EXPORT aarsimTargets COMPONENT sdk
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(FILES ${AAR_IDL_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/PROTOCOL.md
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/aarsim/idl COMPONENT sdk)
+install(DIRECTORY ${_gen_dir}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/aar/msg COMPONENT sdk
+  FILES_MATCHING PATTERN "*.h")
