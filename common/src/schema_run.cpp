@@ -32,7 +32,7 @@ std::vector<Param> participants_section() {
        {}, true},
       {"participants[].name", T::String, "", 0, 0, "", "unique participant name"},
       {"participants[].role", T::String, "", 0, 0, "", "role of the participant",
-       {"time_master", "atmosphere", "tanker", "receiver", "sensor", "guidance", "recorder", "test"}},
+       {"time_master", "atmosphere", "tanker", "receiver", "sensor", "guidance", "recorder", "replay", "test"}},
       {"participants[].vehicle_id", T::Int, "0", 0, 65535, "", "receiver or drogue id it serves"},
       {"participants[].host", T::String, "local", 0, 0, "", "host the participant runs on"},
       {"participants[].test", T::Section, "", 0, 0, "", "behaviour of a scripted test participant", {}, true},

@@ -103,6 +103,12 @@ def main():
     b = sub.add_parser("bench", help="benchmarks")
     b.add_argument("what", choices=["lockstep"])
     b.add_argument("--steps", type=int, default=3000)
+    p = sub.add_parser("replay", help="publish recorded topics (MCAP) into a federation next to live services")
+    p.add_argument("file")
+    p.add_argument("--topics", help="comma-separated topics to replay (default: inputs of --replace)")
+    p.add_argument("--replace", help="service(s) run live against the recording, e.g. guidance")
+    p.add_argument("--out")
+    p.add_argument("--domain", type=int)
     a = ap.parse_args()
 
     if a.cmd == "run":
@@ -123,6 +129,9 @@ def main():
     if a.cmd == "bench":
         import bench
         sys.exit(bench.lockstep(a.build, a.steps))
+    if a.cmd == "replay":
+        import replay
+        sys.exit(replay.run(a.build, a.file, a.topics, a.replace, a.out, a.domain, run_one))
 
 
 if __name__ == "__main__":

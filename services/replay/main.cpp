@@ -1,0 +1,6 @@
+#include "aar/node.h"
+#include "node.h"
+
+int main(int argc, char** argv) {
+  return aar::run_node(argc, argv, "replay", [] { return std::make_unique<aar::replay::ReplayNode>(); });
+}

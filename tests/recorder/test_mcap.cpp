@@ -1,0 +1,204 @@
+// The MCAP writer against an independent reader (Foxglove's @mcap/core and
+// @foxglove/omgidl-serialization under Node.js, decoding from the embedded schema).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "federation_util.h"
+#include "js_util.h"
+#include "mcap.h"
+#include "record_types.h"
+
+namespace {
+
+using aar::mcap::Writer;
+using aar::rec::CdrCodec;
+
+struct Written {
+  uint64_t messages = 0;
+  std::vector<std::pair<uint64_t, uint64_t>> closed;  // (file bytes, messages) after each chunk
+};
+
+// 500 steps of two TestSignal keys and one GuidanceCommand, small chunks.
+Written write_sample_file(const std::string& path, uint64_t chunk_bytes = 4096) {
+  aar::mcap::WriterOptions o;
+  o.chunk_bytes = chunk_bytes;
+  Writer w(path, o);
+  w.add_metadata("aarsim", {{"scenario", "unit"}, {"dt_s", "0.01"}});
+  w.add_attachment("scenario.yaml", "application/yaml", "name: unit\n", 0);
+  const uint16_t s1 = w.add_schema("aar::msg::TestSignal", "omgidl", aar::rec::idl_text());
+  const uint16_t s2 = w.add_schema("aar::msg::GuidanceCommand", "omgidl", aar::rec::idl_text());
+  const uint16_t c1 = w.add_channel(s1, "aar/TestSignal", "cdr");
+  const uint16_t c2 = w.add_channel(s2, "aar/GuidanceCommand", "cdr");
+  CdrCodec<aar::msg::TestSignal> ts;
+  CdrCodec<aar::msg::GuidanceCommand> gc;
+  Written out;
+  uint32_t chunks = 0;
+  auto note = [&] {
+    ++out.messages;
+    if (w.stats().chunks != chunks) {
+      chunks = w.stats().chunks;
+      // The message just written opened the next chunk when the previous one closed
+      // before it, but here a chunk closes after the message that fills it.
+      out.closed.emplace_back(w.stats().file_bytes, out.messages);
+    }
+  };
+  for (uint32_t k = 0; k < 500; ++k) {
+    const double t = k * 0.01;
+    const uint64_t ns = aar::rec::sim_time_ns(t);
+    for (uint16_t p = 1; p <= 2; ++p) {
+      aar::msg::TestSignal s;
+      s.header().run_id(7);
+      s.header().step(k);
+      s.header().sim_time(t);
+      s.participant(p);
+      s.value(1000LL * k + p);
+      s.real_value(0.5 * k + p);
+      const auto& pl = ts.encode(s);
+      w.write_message(c1, ns, ns, pl.data, pl.length);
+      note();
+    }
+    aar::msg::GuidanceCommand g;
+    g.header().run_id(7);
+    g.header().step(k);
+    g.header().sim_time(t);
+    g.receiver_id(1);
+    g.probe_reference_d().x(0.1 * k);
+    g.probe_reference_d().y(-1.0 * k);
+    g.probe_reference_d().z(3.5);
+    g.phase(static_cast<aar::msg::GuidancePhase>(k % 6));
+    g.attempt(k / 10);
+    const auto& pl = gc.encode(g);
+    w.write_message(c2, ns, ns, pl.data, pl.length);
+    note();
+  }
+  w.close();
+  return out;
+}
+
+TEST(Crc32, CheckValueOfTheIeeePolynomial) {
+  // The standard check value of CRC-32/ISO-HDLC (zlib's crc32): "123456789" -> 0xCBF43926.
+  EXPECT_EQ(aar::mcap::crc32("123456789", 9), 0xCBF43926u);
+  EXPECT_EQ(aar::mcap::crc32("", 0), 0u);
+}
+
+TEST(McapWriter, IndependentIndexedReaderDecodesEveryMessageFromTheEmbeddedSchema) {
+  aar::test::TempDir dir("mcap-indexed");
+  const std::string f = (dir.path() / "a.mcap").string();
+  const Written w = write_sample_file(f);
+  ASSERT_GE(w.closed.size(), 5u) << "expected several chunks of 4 KiB";
+  const auto r = aar::test::run_js_reader("indexed", f);
+  EXPECT_EQ(r["messages"], 1500);
+  EXPECT_EQ(r["decode_failures"], 0);
+  EXPECT_EQ(r["log_time_mismatches"], 0);
+  EXPECT_EQ(r["out_of_order"], 0);
+  // Chunks closed by size, plus the last one close() wrote.
+  EXPECT_EQ(r["chunk_count"], w.closed.size() + (w.closed.back().second < w.messages ? 1u : 0u));
+  EXPECT_EQ(r["statistics"]["message_count"], 1500);
+  EXPECT_EQ(r["statistics"]["channel_message_counts"]["aar/TestSignal"], 1000);
+  EXPECT_EQ(r["statistics"]["channel_message_counts"]["aar/GuidanceCommand"], 500);
+  EXPECT_EQ(r["statistics"]["start_ns"], "0");
+  EXPECT_EQ(r["statistics"]["end_ns"], "4990000000");
+  const auto& ch = r["channels"]["aar/TestSignal"];
+  EXPECT_EQ(ch["schema_name"], "aar::msg::TestSignal");
+  EXPECT_EQ(ch["schema_encoding"], "omgidl");
+  EXPECT_EQ(ch["message_encoding"], "cdr");
+  EXPECT_EQ(r["channels"]["aar/GuidanceCommand"]["schema_name"], "aar::msg::GuidanceCommand");
+  EXPECT_EQ(r["attachments"][0], "scenario.yaml");
+  EXPECT_EQ(r["attachment_sizes"]["scenario.yaml"], 11);
+  EXPECT_EQ(r["metadata"][0], "aarsim");
+  // Decoded values equal the written ones exactly (doubles survive JSON round trip).
+  const auto& sig = r["fields"]["aar/TestSignal"];
+  ASSERT_EQ(sig.size(), 1000u);
+  for (const auto& row : sig) {
+    const int64_t k = row[0], p = row[1];
+    EXPECT_EQ(row[2].get<int64_t>(), 1000 * k + p);
+    EXPECT_EQ(row[3].get<double>(), 0.5 * k + p);
+  }
+  const auto& gcmd = r["fields"]["aar/GuidanceCommand"];
+  ASSERT_EQ(gcmd.size(), 500u);
+  for (const auto& row : gcmd) {
+    const int64_t k = row[0];
+    EXPECT_EQ(row[2].get<double>(), 0.1 * k);
+    EXPECT_EQ(row[3].get<double>(), -1.0 * k);
+    EXPECT_EQ(row[4].get<double>(), 3.5);
+    EXPECT_EQ(row[5].get<int64_t>(), k % 6);
+    EXPECT_EQ(row[6].get<int64_t>(), k / 10);
+  }
+  // Seek by time: the reader's range [t0, t1] holds exactly the steps inside it.
+  const uint64_t t0 = std::stoull(r["range"]["start_ns"].get<std::string>());
+  const uint64_t t1 = std::stoull(r["range"]["end_ns"].get<std::string>());
+  uint64_t steps = 0;
+  for (uint32_t k = 0; k < 500; ++k) {
+    const uint64_t ns = aar::rec::sim_time_ns(k * 0.01);
+    steps += ns >= t0 && ns <= t1;
+  }
+  EXPECT_GT(steps, 100u);
+  EXPECT_EQ(r["range"]["counts"]["aar/TestSignal"], 2 * steps);
+  EXPECT_EQ(r["range"]["counts"]["aar/GuidanceCommand"], steps);
+}
+
+TEST(McapWriter, OwnScanningReaderRoundTrip) {
+  aar::test::TempDir dir("mcap-own");
+  const std::string f = (dir.path() / "a.mcap").string();
+  write_sample_file(f);
+  const auto s = aar::mcap::scan_file(f);
+  EXPECT_TRUE(s.complete) << s.stopped;
+  EXPECT_EQ(s.messages.size(), 1500u);
+  ASSERT_EQ(s.attachments.size(), 1u);
+  EXPECT_EQ(s.attachments[0].data, "name: unit\n");
+  EXPECT_EQ(s.metadata.at("aarsim").at("dt_s"), "0.01");
+  CdrCodec<aar::msg::GuidanceCommand> gc;
+  aar::msg::GuidanceCommand g;
+  size_t n = 0;
+  for (const auto& m : s.messages) {
+    if (s.channels.at(m.channel_id).topic != "aar/GuidanceCommand") continue;
+    ASSERT_TRUE(gc.decode(m.data.data(), m.data.size(), g));
+    EXPECT_EQ(g.probe_reference_d().x(), 0.1 * g.header().step());
+    ++n;
+  }
+  EXPECT_EQ(n, 500u);
+}
+
+TEST(McapWriter, TruncatedFileKeepsEveryClosedChunkForAStreamingReader) {
+  aar::test::TempDir dir("mcap-cut");
+  const std::string f = (dir.path() / "a.mcap").string();
+  const Written w = write_sample_file(f);
+  ASSERT_GE(w.closed.size(), 5u);
+  std::ifstream in(f, std::ios::binary);
+  const std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  struct Cut {
+    uint64_t bytes;
+    uint64_t expect_messages;
+  };
+  std::vector<Cut> cuts = {
+      {w.closed[0].first - 1, w.closed[0].second},         // chunk 1 whole, its indexes cut
+      {w.closed[1].first, w.closed[1].second},             // exactly after chunk 2 and its indexes
+      {w.closed[2].first + 37, w.closed[2].second},        // a few bytes into chunk 4
+      {w.closed[3].first + 2000, w.closed[3].second},      // the middle of chunk 5
+      {all.size() - 3, w.messages},                        // only the trailing magic damaged
+  };
+  for (const auto& c : cuts) {
+    const std::string cf = (dir.path() / ("cut-" + std::to_string(c.bytes) + ".mcap")).string();
+    std::ofstream(cf, std::ios::binary) << all.substr(0, c.bytes);
+    const auto r = aar::test::run_js_reader("stream", cf);
+    EXPECT_EQ(r["messages"].get<uint64_t>(), c.expect_messages) << "cut at " << c.bytes;
+    EXPECT_EQ(r["decode_failures"], 0);
+    EXPECT_TRUE(r["error"].is_null()) << r["error"];
+    const auto s = aar::mcap::scan_file(cf);
+    EXPECT_EQ(s.messages.size(), c.expect_messages) << "own reader, cut at " << c.bytes;
+    EXPECT_FALSE(s.complete);
+  }
+}
+
+TEST(McapWriter, RefusesAnUnwritablePathWithTheReason) {
+  try {
+    Writer w("/nonexistent-dir/x.mcap");
+    FAIL() << "expected McapError";
+  } catch (const aar::mcap::McapError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent-dir/x.mcap"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
