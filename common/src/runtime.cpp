@@ -36,17 +36,22 @@ Runtime::~Runtime() {
   // asserts on readers deleted with read conditions left).
   for (auto& [reader, cond] : read_conditions_) {
     waitset_.detach_condition(*cond);
+    if (reader == control_reader_) tick_waitset_.detach_condition(*cond);
     reader->delete_readcondition(cond);
   }
 }
 
-void Runtime::attach_reader(dds::DataReader* r) {
+void Runtime::attach_reader(dds::DataReader* r, bool control) {
   // A ReadCondition on any sample state is level-triggered: it stays true while the
   // reader holds samples, so no wake-up is lost between a take() and the next wait()
   // (a data_available StatusCondition can be reset by a take that raced a new sample).
   auto* cond = r->create_readcondition(dds::ANY_SAMPLE_STATE, dds::ANY_VIEW_STATE, dds::ANY_INSTANCE_STATE);
   if (!cond) throw DdsError("cannot create a read condition on " + r->get_topicdescription()->get_name());
   waitset_.attach_condition(*cond);
+  if (control) {
+    tick_waitset_.attach_condition(*cond);
+    control_reader_ = r;
+  }
   read_conditions_.emplace_back(r, cond);
 }
 
@@ -73,7 +78,7 @@ class RuntimeLoop {
     tick_reader_ = rt_.dds_.reader<msg::Tick>(qos::control_reader);
     join_writer_ = rt_.dds_.writer<msg::Join>(qos::control_writer);
     done_writer_ = rt_.dds_.writer<msg::StepDone>(qos::done_writer);
-    rt_.attach_reader(tick_reader_);
+    rt_.attach_reader(tick_reader_, true);
 
     std::string config_error;
     try {
@@ -135,7 +140,11 @@ class RuntimeLoop {
         try { node_.finish(ctx_, false); } catch (...) {}
         return exit_code::aborted;
       }
-      rt_.waitset_.wait(active, eprosima::fastrtps::Duration_t(0, 50'000'000));
+      // While waiting for a grant, wake only for Tick samples (inputs that arrive meanwhile
+      // stay in the readers' histories and are drained below); while a granted step waits
+      // for its inputs, wake for those too. One wake-up per step instead of one per sample.
+      const bool need_inputs = granted >= 0 && granted == done_step;
+      (need_inputs ? rt_.waitset_ : rt_.tick_waitset_).wait(active, eprosima::fastrtps::Duration_t(0, 50'000'000));
 
       // 1. Step grants.
       bool got_tick = false;

@@ -150,12 +150,14 @@ class Runtime {
   bool configured_ = false;
 
  private:
-  void attach_reader(dds::DataReader* r);
+  void attach_reader(dds::DataReader* r, bool control = false);
   std::vector<std::unique_ptr<InputBase>> inputs_;
   std::vector<std::unique_ptr<OutputBase>> outputs_;
   std::map<std::type_index, std::pair<InputBase*, std::shared_ptr<void>>> inputs_by_type_;
   std::map<std::type_index, std::pair<OutputBase*, std::shared_ptr<void>>> outputs_by_type_;
-  dds::WaitSet waitset_;
+  dds::WaitSet waitset_;       // control and input readers
+  dds::WaitSet tick_waitset_;  // the Tick reader only
+  dds::DataReader* control_reader_ = nullptr;
   std::vector<std::pair<dds::DataReader*, dds::ReadCondition*>> read_conditions_;
   uint32_t out_step_ = 0;
   bool writing_allowed_ = false;
