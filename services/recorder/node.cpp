@@ -3,6 +3,7 @@
 #include <spdlog/fmt/fmt.h>
 
 #include <algorithm>
+#include <thread>
 
 #include "record_types.h"
 
@@ -36,34 +37,46 @@ bool is_optional_topic(const std::string& t) { return t == TopicTraits<msg::Dock
 template <class T>
 class TypedChannel : public RecorderNode::Channel {
  public:
-  TypedChannel(Input<T>& in, mcap::Writer& w, uint16_t id) : in_(in), w_(w), id_(id) {
+  TypedChannel(Input<T>& in, mcap::Writer& w, uint16_t id, dds::DataReader* side)
+      : in_(in), w_(w), id_(id), side_(side) {
     topic = TopicTraits<T>::name;
   }
   size_t record(uint32_t stamp) override {
     size_t n = 0;
-    for (const T* s : in_.all_at(stamp)) {
-      const uint32_t key = TopicTraits<T>::key(*s);
-      if (!done_[stamp].insert(key).second) continue;
-      const auto& p = codec_.encode(*s);
-      const uint64_t t = sim_time_ns(s->header().sim_time());
-      w_.write_message(id_, t, t, p.data, p.length);
-      ++n;
-      ++count;
-    }
+    for (const T* s : in_.all_at(stamp)) n += put(*s, stamp);
+    return n;
+  }
+  size_t record_side(uint32_t stamp, uint32_t run_id) override {
+    size_t n = 0;
+    if (!side_) return 0;
+    take_all<T>(side_, [&](const T& s, const dds::SampleInfo&) {
+      if (s.header().run_id() == run_id && s.header().step() == stamp) n += put(s, stamp);
+    });
     return n;
   }
   std::vector<uint32_t> missing(uint32_t stamp) const override {
     std::vector<uint32_t> m;
+    auto it = done_.find(stamp);
     for (uint32_t key : in_.expected())
-      if (!in_.find(key, stamp)) m.push_back(key);
+      if (it == done_.end() || !it->second.count(key)) m.push_back(key);
     return m;
   }
   void forget_before(uint32_t stamp) override { done_.erase(done_.begin(), done_.lower_bound(stamp)); }
 
  private:
+  size_t put(const T& s, uint32_t stamp) {
+    const uint32_t key = TopicTraits<T>::key(s);
+    if (!done_[stamp].insert(key).second) return 0;  // each (stamp, key) once
+    const auto& p = codec_.encode(s);
+    const uint64_t t = sim_time_ns(s.header().sim_time());
+    w_.write_message(id_, t, t, p.data, p.length);
+    ++count;
+    return 1;
+  }
   Input<T>& in_;
   mcap::Writer& w_;
   uint16_t id_;
+  dds::DataReader* side_;
   CdrCodec<T> codec_;
   std::map<uint32_t, std::set<uint32_t>> done_;  // stamp -> keys recorded
 };
@@ -141,6 +154,9 @@ void RecorderNode::configure(NodeContext& ctx) {
   chunk_steps_ = static_cast<uint32_t>(sc.get<int64_t>("recorder.chunk_steps"));
   const auto path = ctx.run_dir() / sc.get<std::string>("recorder.file");
   writer_ = std::make_unique<mcap::Writer>(path, wo);
+  side_ = std::make_unique<Participant>(sc.domain(), sc.get<std::string>("run.qos_profile"),
+                                        ctx.self().name + "-last-step");
+  t_start_ = std::chrono::steady_clock::now();
 
   // Scenario first (outside chunks), so any reader of even a truncated file has it.
   writer_->add_metadata("aarsim", {{"scenario", sc.name()},
@@ -164,7 +180,7 @@ void RecorderNode::configure(NodeContext& ctx) {
     for (uint32_t key : it->second) keys += (keys.empty() ? "" : ",") + std::to_string(key);
     const uint16_t ch = writer_->add_channel(schema, topic, "cdr",
                                              {{"keys", keys}, {"every_step", optional.count(topic) ? "false" : "true"}});
-    channels_.push_back(std::make_unique<TypedChannel<T>>(in, *writer_, ch));
+    channels_.push_back(std::make_unique<TypedChannel<T>>(in, *writer_, ch, side_->reader<T>()));
     summary += (summary.empty() ? "" : ", ") + topic + (optional.count(topic) ? " (when published)" :
                                                          " x" + std::to_string(it->second.size()));
   });
@@ -183,11 +199,31 @@ void RecorderNode::record_step(uint32_t k) {
   }
 }
 
-void RecorderNode::step(NodeContext& /*ctx*/, const StepInfo& s) {
+void RecorderNode::record_last(NodeContext& ctx, double wait_s) {
+  const uint32_t last = ctx.end_step();
+  const uint32_t run_id = ctx.scenario().run_id();
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(wait_s);
+  while (true) {
+    bool all = true;
+    for (auto& c : channels_) {
+      c->record(last);  // in case the runtime delivered them already
+      c->record_side(last, run_id);
+      all = all && c->missing(last).empty();
+    }
+    if (all || std::chrono::steady_clock::now() > until) break;
+    std::this_thread::sleep_for(std::chrono::microseconds(500));
+  }
+  last_done_ = true;
+}
+
+void RecorderNode::step(NodeContext& ctx, const StepInfo& s) {
   const auto t0 = std::chrono::steady_clock::now();
   record_step(s.k);
   last_k_ = s.k;
   stepped_ = true;
+  // Last step: wait for the final outputs (stamped end_step) before reporting done, with
+  // half the step deadline as the bound (the master aborts a step after the deadline).
+  if (s.k + 1 == s.end_step) record_last(ctx, 0.5 * ctx.scenario().get<double>("run.step_deadline_s"));
   if (chunk_steps_ && (s.k + 1) % chunk_steps_ == 0) writer_->flush_chunk();
   const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   busy_s_ += dt;
@@ -204,6 +240,7 @@ void RecorderNode::finish(NodeContext& ctx, bool completed) {
   for (auto& c : channels_) {
     if (last > 0) c->record(last - 1);
     c->record(last);
+    c->record_side(last, ctx.scenario().run_id());
   }
   if (completed) {
     std::string missing;
@@ -211,9 +248,9 @@ void RecorderNode::finish(NodeContext& ctx, bool completed) {
       for (uint32_t key : c->missing(last))
         missing += (missing.empty() ? "" : ", ") + c->topic + " key " + std::to_string(key);
     if (!missing.empty())
-      log.warn("samples stamped {} (the last step) had not arrived when the run stopped and are not in the "
-               "recording: {}",
-               last, missing);
+      log.warn("samples stamped {} (the last step) had not arrived {} s into the recorder's last step and are "
+               "not in the recording: {}",
+               last, 0.5 * ctx.scenario().get<double>("run.step_deadline_s"), missing);
   }
   writer_->close();
   busy_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

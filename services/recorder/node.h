@@ -14,8 +14,15 @@
 // GuidanceCommand per receiver, TestSignal per scripted test participant), so the
 // federation cannot pass step k + 1 before the recorder holds all samples stamped k.
 // DockingEvent (once per attempt) is optional: whatever arrived stamped k or k - 1 is
-// recorded in step k (each (stamp, key) once). The samples stamped end_step are
-// recorded in finish().
+// recorded in step k (each (stamp, key) once).
+//
+// The samples stamped end_step are no step's input, and the runtime may stop before it
+// has delivered them. So the recorder keeps a second DDS participant with readers of
+// its own (created in configure, so they are matched long before the end) and, in its
+// last step, waits (bounded) until they hold every expected key stamped end_step. That
+// is deadlock-free: the others produce those samples in their own last step, which
+// needs nothing from the recorder; the master cannot STOP before the recorder's last
+// StepDone.
 //
 // Faults: chunks are written whole as they close (recorder.chunk_bytes,
 // recorder.chunk_steps), so a killed recorder leaves every closed chunk readable; an
@@ -27,6 +34,7 @@
 #include <string>
 #include <vector>
 
+#include "aar/dds.h"
 #include "aar/node.h"
 #include "mcap.h"
 
@@ -52,17 +60,22 @@ class RecorderNode : public Node {
     /// Expected keys without a sample stamped `stamp` (after record()).
     virtual std::vector<uint32_t> missing(uint32_t stamp) const = 0;
     virtual void forget_before(uint32_t stamp) = 0;
+    /// Records samples stamped `stamp` from the side reader (the last stamp).
+    virtual size_t record_side(uint32_t stamp, uint32_t run_id) = 0;
     std::string topic;
     uint64_t count = 0;
   };
 
  private:
   void record_step(uint32_t k);
+  void record_last(NodeContext& ctx, double wait_s);
+  std::unique_ptr<Participant> side_;  // readers for the last stamp (see above)
   std::unique_ptr<mcap::Writer> writer_;
   std::vector<std::unique_ptr<Channel>> channels_;
   uint32_t chunk_steps_ = 0;
   uint32_t last_k_ = 0;
   bool stepped_ = false;
+  bool last_done_ = false;
   std::chrono::steady_clock::time_point t_start_;
   double busy_s_ = 0.0, max_step_s_ = 0.0;
   uint64_t steps_ = 0;
