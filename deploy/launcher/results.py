@@ -164,8 +164,8 @@ def _plot(run_dir, rid, rec, ts, P, D, hist):
         ax.legend(loc="lower left", fontsize=8, ncol=3)
     axes[1].invert_yaxis()
     axes[1].set_xlabel("time [s]")
-    axes[0].set_title(f"Learning process, receiver {rid}, strategy {rec['strategy']} "
-                      f"(paper Fig. 8): vertical lines = terminal times, green success, orange miss, grey abort")
+    axes[0].set_title(f"Learning process, receiver {rid}, strategy {rec['strategy']} (paper Fig. 8)\n"
+                      f"vertical lines: terminal times (green success, orange miss, grey abort)", fontsize=10)
     fig.tight_layout()
     fig.savefig(run_dir / f"learning-{rid}.png", dpi=110)
     plt.close(fig)

@@ -1,0 +1,16 @@
+# Base scenario of the Table 2 campaign: Table 1 condition, bow wave and wake on,
+# many attempts per run (the campaign sets strategy, turbulence level and seed).
+name: table2-base
+description: "base of the Table 2 campaign"
+seed: 1
+run: {dt_s: 0.01, duration_s: 620}
+atmosphere:
+  turbulence: {level: light}
+  wake: {enabled: true}
+tanker: {speed_mps: 120, altitude_m: 3000, bow_wave: true, drogues: [{id: 1}]}
+receivers:
+  - id: 1
+    drogue: 1
+    model: reduced
+    maneuverability: high
+    guidance: {strategy: 2, attempts: 12, initial_value: false, store_save: false}

@@ -1,0 +1,15 @@
+# Paper Fig. 8 case: Strategy 1 from zero, small turbulence (first attempt misses by the bow-wave offset)
+name: initial-value-off
+description: "Paper Fig. 8 case: Strategy 1 from zero, small turbulence (first attempt misses by the bow-wave offset)"
+seed: 1
+run: {dt_s: 0.01, duration_s: 260}
+atmosphere:
+  turbulence: {level: small}
+  wake: {enabled: true}
+tanker: {speed_mps: 120, altitude_m: 3000, bow_wave: true, drogues: [{id: 1}]}
+receivers:
+  - id: 1
+    drogue: 1
+    model: f16
+    maneuverability: high
+    guidance: {strategy: 1, attempts: 5, initial_value: false}

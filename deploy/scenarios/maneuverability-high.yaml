@@ -1,0 +1,15 @@
+# F-16 with the high-bandwidth probe autopilot, Strategy 2, small turbulence
+name: maneuverability-high
+description: "F-16 with the high-bandwidth probe autopilot, Strategy 2, small turbulence"
+seed: 1
+run: {dt_s: 0.01, duration_s: 260}
+atmosphere:
+  turbulence: {level: small}
+  wake: {enabled: true}
+tanker: {speed_mps: 120, altitude_m: 3000, bow_wave: true, drogues: [{id: 1}]}
+receivers:
+  - id: 1
+    drogue: 1
+    model: f16
+    maneuverability: high
+    guidance: {strategy: 2, attempts: 5, initial_value: false}

@@ -1,0 +1,15 @@
+# F-16 with the medium-bandwidth probe autopilot, Strategy 3, small turbulence
+name: maneuverability-medium
+description: "F-16 with the medium-bandwidth probe autopilot, Strategy 3, small turbulence"
+seed: 1
+run: {dt_s: 0.01, duration_s: 260}
+atmosphere:
+  turbulence: {level: small}
+  wake: {enabled: true}
+tanker: {speed_mps: 120, altitude_m: 3000, bow_wave: true, drogues: [{id: 1}]}
+receivers:
+  - id: 1
+    drogue: 1
+    model: f16
+    maneuverability: medium
+    guidance: {strategy: 3, attempts: 5, initial_value: false}

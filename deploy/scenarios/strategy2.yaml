@@ -1,0 +1,15 @@
+# ILC Strategy 2 (Eqs. 13-14, drogue tracking + learned offset), F-16 high maneuverability, light turbulence
+name: strategy2
+description: "ILC Strategy 2 (Eqs. 13-14, drogue tracking + learned offset), F-16 high maneuverability, light turbulence"
+seed: 1
+run: {dt_s: 0.01, duration_s: 260}
+atmosphere:
+  turbulence: {level: light}
+  wake: {enabled: true}
+tanker: {speed_mps: 120, altitude_m: 3000, bow_wave: true, drogues: [{id: 1}]}
+receivers:
+  - id: 1
+    drogue: 1
+    model: f16
+    maneuverability: high
+    guidance: {strategy: 2, attempts: 5, initial_value: false}
