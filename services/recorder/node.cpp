@@ -37,8 +37,8 @@ bool is_optional_topic(const std::string& t) { return t == TopicTraits<msg::Dock
 template <class T>
 class TypedChannel : public RecorderNode::Channel {
  public:
-  TypedChannel(Input<T>& in, mcap::Writer& w, uint16_t id, dds::DataReader* side)
-      : in_(in), w_(w), id_(id), side_(side) {
+  TypedChannel(Input<T>& in, mcap::Writer& w, uint16_t id, Participant* side)
+      : in_(in), w_(w), id_(id), side_participant_(side) {
     topic = TopicTraits<T>::name;
   }
   size_t record(uint32_t stamp) override {
@@ -48,6 +48,9 @@ class TypedChannel : public RecorderNode::Channel {
   }
   size_t record_side(uint32_t stamp, uint32_t run_id) override {
     size_t n = 0;
+    // Created on first use (the last step): TRANSIENT_LOCAL writers keep their last
+    // samples per key, so a late reader still gets the final ones.
+    if (!side_ && side_participant_) side_ = side_participant_->reader<T>();
     if (!side_) return 0;
     take_all<T>(side_, [&](const T& s, const dds::SampleInfo&) {
       if (s.header().run_id() == run_id && s.header().step() == stamp) n += put(s, stamp);
@@ -76,7 +79,8 @@ class TypedChannel : public RecorderNode::Channel {
   Input<T>& in_;
   mcap::Writer& w_;
   uint16_t id_;
-  dds::DataReader* side_;
+  Participant* side_participant_;
+  dds::DataReader* side_ = nullptr;
   CdrCodec<T> codec_;
   std::map<uint32_t, std::set<uint32_t>> done_;  // stamp -> keys recorded
 };
@@ -180,7 +184,7 @@ void RecorderNode::configure(NodeContext& ctx) {
     for (uint32_t key : it->second) keys += (keys.empty() ? "" : ",") + std::to_string(key);
     const uint16_t ch = writer_->add_channel(schema, topic, "cdr",
                                              {{"keys", keys}, {"every_step", optional.count(topic) ? "false" : "true"}});
-    channels_.push_back(std::make_unique<TypedChannel<T>>(in, *writer_, ch, side_->reader<T>()));
+    channels_.push_back(std::make_unique<TypedChannel<T>>(in, *writer_, ch, side_.get()));
     summary += (summary.empty() ? "" : ", ") + topic + (optional.count(topic) ? " (when published)" :
                                                          " x" + std::to_string(it->second.size()));
   });

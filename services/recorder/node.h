@@ -17,9 +17,11 @@
 // recorded in step k (each (stamp, key) once).
 //
 // The samples stamped end_step are no step's input, and the runtime may stop before it
-// has delivered them. So the recorder keeps a second DDS participant with readers of
-// its own (created in configure, so they are matched long before the end) and, in its
-// last step, waits (bounded) until they hold every expected key stamped end_step. That
+// has delivered them. So the recorder keeps a second DDS participant (created in
+// configure, so it is discovered during the join) and, in its last step, creates
+// readers on it (TRANSIENT_LOCAL: they get the writers' last samples) and waits
+// (bounded by half of run.step_deadline_s) until they hold every expected key stamped
+// end_step. That
 // is deadlock-free: the others produce those samples in their own last step, which
 // needs nothing from the recorder; the master cannot STOP before the recorder's last
 // StepDone.
