@@ -93,6 +93,7 @@ TEST(McapWriter, IndependentIndexedReaderDecodesEveryMessageFromTheEmbeddedSchem
   EXPECT_EQ(r["decode_failures"], 0);
   EXPECT_EQ(r["log_time_mismatches"], 0);
   EXPECT_EQ(r["out_of_order"], 0);
+  EXPECT_EQ(r["data_section_crc_ok"], true);
   // Chunks closed by size, plus the last one close() wrote.
   EXPECT_EQ(r["chunk_count"], w.closed.size() + (w.closed.back().second < w.messages ? 1u : 0u));
   EXPECT_EQ(r["statistics"]["message_count"], 1500);

@@ -161,6 +161,15 @@ async function indexed() {
     }
     report.range = range;
   }
+  // Data section CRC (DataEnd): CRC32 of every byte before the DataEnd record, checked
+  // with @foxglove/crc (the reader itself does not check it).
+  if (reader.dataSectionCrc !== undefined && reader.footer.summaryStart > 0n) {
+    const { crc32 } = require("@foxglove/crc");
+    const end = Number(reader.footer.summaryStart) - 13; // DataEnd = opcode + length + uint32
+    const b = Buffer.alloc(end);
+    fs.readSync(fd, b, 0, end, 0);
+    report.data_section_crc_ok = crc32(b) === reader.dataSectionCrc;
+  }
   // Attachments (the effective scenario).
   report.attachment_sizes = {};
   for await (const a of reader.readAttachments()) report.attachment_sizes[a.name] = a.data.length;
