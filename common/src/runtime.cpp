@@ -28,7 +28,7 @@ uint32_t NodeContext::end_step() const { return rt_->scenario_.end_step(); }
 namespace detail {
 
 Runtime::Runtime(const Scenario& scenario, const RosterEntry& self, const std::filesystem::path& run_dir,
-                 std::shared_ptr<spdlog::logger> log, Participant& dds)
+                 std::shared_ptr<spdlog::logger> log, Participant* dds)
     : scenario_(scenario), self_(self), run_dir_(run_dir), log_(std::move(log)), dds_(dds) {}
 
 Runtime::~Runtime() {
@@ -75,9 +75,9 @@ class RuntimeLoop {
   int run() {
     auto& log = *rt_.log_;
     const Scenario& sc = rt_.scenario_;
-    tick_reader_ = rt_.dds_.reader<msg::Tick>(qos::control_reader);
-    join_writer_ = rt_.dds_.writer<msg::Join>(qos::control_writer);
-    done_writer_ = rt_.dds_.writer<msg::StepDone>(qos::done_writer);
+    tick_reader_ = rt_.dds_->reader<msg::Tick>(qos::control_reader);
+    join_writer_ = rt_.dds_->writer<msg::Join>(qos::control_writer);
+    done_writer_ = rt_.dds_->writer<msg::StepDone>(qos::done_writer);
     rt_.attach_reader(tick_reader_, true);
 
     std::string config_error;
@@ -343,9 +343,10 @@ int run_node(int argc, char** argv, const std::string& role, NodeFactory factory
     }
     if (args.domain >= 0) sc.set_domain(args.domain);
     auto log = make_logger(self.name, args.run_dir, args.quiet);
-    Participant dds(sc.domain(), sc.get<std::string>("run.qos_profile"), self.name);
+    Participant dds(sc.domain(), sc.get<std::string>("run.qos_profile"), self.name,
+                    security_for(sc, self.name, log));
     auto node = factory();
-    detail::Runtime rt(sc, self, args.run_dir, log, dds);
+    detail::Runtime rt(sc, self, args.run_dir, log, &dds);
     int code = rt.run(*node, args.debug);
     log->flush();
     return code;

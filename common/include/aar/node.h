@@ -51,6 +51,7 @@ class InputBase;
 class OutputBase;
 class Runtime;
 class RuntimeLoop;
+class InProcessComposition;
 }  // namespace detail
 
 /// Samples of one topic received by this participant, indexed by key and stamp.
@@ -106,6 +107,7 @@ class NodeContext {
  private:
   friend class detail::Runtime;
   friend class detail::RuntimeLoop;
+  friend class detail::InProcessComposition;
   explicit NodeContext(detail::Runtime* rt) : rt_(rt) {}
   detail::Runtime* rt_;
 };
@@ -125,6 +127,12 @@ using NodeFactory = std::function<std::unique_ptr<Node>()>;
 ///   aar-ROLE --scenario FILE --name NAME [--domain N] [--run-dir DIR] [--debug]
 /// Returns an exit code from exit_codes.h.
 int run_node(int argc, char** argv, const std::string& role, NodeFactory factory);
+
+/// The in-process composition: every participant of the scenario's roster (but the time
+/// master) as a node in this process, stepped with the same Jacobi semantics and stamps
+/// as a federation, without DDS. `factories` maps a role to its node factory.
+///   aar-federation --scenario FILE [--run-dir DIR]
+int run_in_process(int argc, char** argv, const std::map<std::string, NodeFactory>& factories);
 
 }  // namespace aar
 

@@ -78,6 +78,8 @@ class TypedInput : public InputBase {
   }
   void prune(uint32_t k) override { store.erase(store.begin(), store.lower_bound(k)); }
   const char* topic() const override { return TopicTraits<T>::name; }
+  /// In-process delivery (no DDS): the same store, the same first-sample-wins rule.
+  void push(const T& s) { store[s.header().step()].emplace(TopicTraits<T>::key(s), s); }
   std::map<uint32_t, std::map<uint32_t, T>> store;  // step -> key -> sample
 };
 
@@ -85,18 +87,33 @@ class Runtime;
 class OutputBase {
  public:
   virtual ~OutputBase() = default;
-  dds::DataWriter* writer = nullptr;
+  /// In-process composition: deliver this output's samples to `in` too (if same type).
+  virtual bool connect(InputBase* in) = 0;
+  dds::DataWriter* writer = nullptr;  // null in an in-process composition
   Runtime* runtime = nullptr;
 };
 
 template <class T>
-class TypedOutput : public OutputBase {};
+class TypedOutput : public OutputBase {
+ public:
+  bool connect(InputBase* in) override {
+    auto* typed = dynamic_cast<TypedInput<T>*>(in);
+    if (!typed) return false;
+    local.push_back(typed);
+    return true;
+  }
+  void deliver(const T& s) {
+    for (auto* in : local) in->push(s);
+  }
+  std::vector<TypedInput<T>*> local;
+};
 
 /// State shared between the runtime and the ports it hands out.
 class Runtime {
  public:
+  /// `dds` null: an in-process composition (ports are connected by the composer).
   Runtime(const Scenario& scenario, const RosterEntry& self, const std::filesystem::path& run_dir,
-          std::shared_ptr<spdlog::logger> log, Participant& dds);
+          std::shared_ptr<spdlog::logger> log, Participant* dds);
   ~Runtime();
 
   int run(Node& node, bool debug);
@@ -108,12 +125,12 @@ class Runtime {
     if (it != inputs_by_type_.end()) return *static_cast<Input<T>*>(it->second.second.get());
     if (configured_) throw std::logic_error("inputs can only be declared in configure()");
     auto impl = std::make_unique<TypedInput<T>>();
-    impl->reader = dds_.reader<T>();
+    if (dds_) impl->reader = dds_->reader<T>();
     auto* raw = impl.get();
     inputs_.push_back(std::move(impl));
     auto port = std::shared_ptr<void>(new Input<T>(raw), [](void* p) { delete static_cast<Input<T>*>(p); });
     inputs_by_type_[key] = {raw, port};
-    attach_reader(raw->reader);
+    if (dds_) attach_reader(raw->reader);
     return *static_cast<Input<T>*>(port.get());
   }
 
@@ -124,7 +141,7 @@ class Runtime {
     if (it != outputs_by_type_.end()) return *static_cast<Output<T>*>(it->second.second.get());
     if (configured_) throw std::logic_error("outputs can only be declared in configure()");
     auto impl = std::make_unique<TypedOutput<T>>();
-    impl->writer = dds_.writer<T>();
+    if (dds_) impl->writer = dds_->writer<T>();
     impl->runtime = this;
     auto* raw = impl.get();
     outputs_.push_back(std::move(impl));
@@ -139,14 +156,15 @@ class Runtime {
     sample.header().run_id(scenario_.run_id());
     sample.header().step(out_step_);
     sample.header().sim_time(out_step_ * scenario_.dt());
-    write_sample(out->writer, sample);
+    if (out->writer) write_sample(out->writer, sample);
+    static_cast<TypedOutput<T>*>(out)->deliver(sample);
   }
 
   const Scenario& scenario_;
   RosterEntry self_;
   std::filesystem::path run_dir_;
   std::shared_ptr<spdlog::logger> log_;
-  Participant& dds_;
+  Participant* dds_;
   bool configured_ = false;
 
  private:
@@ -162,6 +180,7 @@ class Runtime {
   uint32_t out_step_ = 0;
   bool writing_allowed_ = false;
   friend class RuntimeLoop;
+  friend class InProcessComposition;
 };
 
 }  // namespace aar::detail

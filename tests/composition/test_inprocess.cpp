@@ -1,0 +1,67 @@
+// In-process composition (issue 10): the same node classes in one process, no DDS, give
+// the same results bit for bit as the distributed federation of separate processes.
+#include <gtest/gtest.h>
+
+#include "federation_util.h"
+
+using aar::test::bin;
+using aar::test::read_file;
+using aar::test::TempDir;
+
+namespace {
+
+int run_distributed(const std::string& scen, const std::string& run, const std::vector<std::string>& names_roles) {
+  std::vector<std::pair<std::string, std::string>> ps;
+  for (size_t i = 0; i + 1 < names_roles.size(); i += 2) ps.push_back({names_roles[i], names_roles[i + 1]});
+  auto procs = aar::test::start_federation(scen, run, ps);
+  int worst = 0;
+  for (auto& p : procs) {
+    int c = p.wait(300);
+    if (c != 0) worst = c;
+  }
+  return worst;
+}
+
+}  // namespace
+
+TEST(InProcess, CountersMatchTheDistributedRunBitForBit) {
+  TempDir dir("inproc-counters");
+  auto scen = dir.write("s.yaml",
+                        "name: inproc\nseed: 4\nrun: {dt_s: 0.01, duration_s: 5, domain: 120}\nparticipants:\n"
+                        "  - {name: a, role: test}\n  - {name: b, role: test, test: {initial: 5}}\n"
+                        "  - {name: c, role: test, test: {mode: sum, initial: 3}}\n");
+  ASSERT_EQ(run_distributed(scen, dir.str() + "/dist",
+                            {"a", "aar-test-participant", "b", "aar-test-participant", "c", "aar-test-participant"}),
+            0);
+  auto p = aar::test::spawn({bin("aar-federation"), "--scenario", scen, "--run-dir", dir.str() + "/inproc"},
+                            dir.str() + "/inproc.out");
+  ASSERT_EQ(p.wait(120), 0) << p.output();
+  for (const char* n : {"a", "b", "c"}) {
+    auto d = read_file(dir.path() / "dist" / (std::string(n) + ".trace"));
+    ASSERT_FALSE(d.empty());
+    EXPECT_EQ(d, read_file(dir.path() / "inproc" / (std::string(n) + ".trace"))) << n;
+  }
+}
+
+TEST(InProcess, PhysicsFederationMatchesTheDistributedRunBitForBit) {
+  TempDir dir("inproc-physics");
+  // All six services, reduced receiver, light turbulence, bow wave and wake: 12 s with
+  // the first observation early so the approach starts inside the run.
+  auto scen = dir.write("s.yaml",
+                        "name: inproc-physics\nseed: 9\nrun: {dt_s: 0.01, duration_s: 12, domain: 121}\n"
+                        "atmosphere: {turbulence: {level: light}}\n"
+                        "receivers:\n  - {id: 1, drogue: 1, model: reduced, start_d_m: [-5, 0, 0],\n"
+                        "     guidance: {strategy: 2, attempts: 1, start_s: 1, observe_s: 2}}\n");
+  ASSERT_EQ(run_distributed(scen, dir.str() + "/dist",
+                            {"atmosphere", "aar-atmosphere", "tanker", "aar-tanker", "receiver-1", "aar-receiver",
+                             "sensor-1", "aar-sensor", "guidance-1", "aar-guidance"}),
+            0);
+  auto p = aar::test::spawn({bin("aar-federation"), "--scenario", scen, "--run-dir", dir.str() + "/inproc"},
+                            dir.str() + "/inproc.out");
+  ASSERT_EQ(p.wait(120), 0) << p.output();
+  for (const char* f : {"truth-1.csv", "history-1.csv"}) {
+    auto d = read_file(dir.path() / "dist" / f);
+    ASSERT_GT(d.size(), 1000u) << f;
+    EXPECT_EQ(d, read_file(dir.path() / "inproc" / f)) << f << " differs between the federation and the composition";
+  }
+}
