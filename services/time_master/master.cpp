@@ -18,6 +18,9 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 std::atomic<bool> g_signal{false};
+// Newest stamp a participant may report in StepDone: 0 during INIT, k + 1 during step k,
+// -1 before INIT. A later stamp means it stepped without a grant (PROTOCOL.md).
+int64_t g_max_stamp = -1;
 void on_signal(int) { g_signal = true; }
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 }  // namespace
@@ -85,6 +88,7 @@ std::string TimeMaster::poll(double timeout_s) {
   waitset_.wait(active, eprosima::fastrtps::Duration_t(timeout_s));
   if (g_signal) return "the time master was interrupted (signal)";
 
+  std::string failure;
   take_all<msg::Join>(join_reader_, [&](const msg::Join& j, const dds::SampleInfo& info) {
     if (j.header().run_id() != sc_.run_id()) {
       log_->warn("ignored a Join from '{}' for run {} (this run is {}): another run on domain {}?", j.name().to_string(),
@@ -98,7 +102,18 @@ std::string TimeMaster::poll(double timeout_s) {
       return;
     }
     Peer& p = it->second;
-    if (p.joined) return;
+    if (j.vehicle_id() != p.entry.vehicle_id) {
+      log_->error("refused a Join: #{} '{}' serves vehicle {}, but the roster of {} gives it vehicle {}", j.participant(),
+                  j.name().to_string(), j.vehicle_id(), sc_.origin(), p.entry.vehicle_id);
+      return;
+    }
+    if (p.joined) {
+      if (p.join_writer != handle_to_string(info.publication_handle) && failure.empty())
+        failure = "participant " + describe(p) + " joined a second time, from another writer (pid " +
+                  std::to_string(j.pid()) + " on " + j.host().to_string() +
+                  "): one process per roster entry; stop the duplicate";
+      return;
+    }
     p.joined = true;
     p.pid = j.pid();
     p.host = j.host().to_string();
@@ -106,7 +121,7 @@ std::string TimeMaster::poll(double timeout_s) {
     log_->info("joined: #{} {}", j.participant(), describe(p));
   });
 
-  std::string failure;
+  if (!failure.empty()) return failure;
   take_all<msg::StepDone>(done_reader_, [&](const msg::StepDone& d, const dds::SampleInfo& info) {
     if (d.header().run_id() != sc_.run_id()) return;
     auto it = peers_.find(d.participant());
@@ -115,10 +130,25 @@ std::string TimeMaster::poll(double timeout_s) {
       return;
     }
     Peer& p = it->second;
+    if (p.has_done_writer && !(p.done_writer == info.publication_handle)) {
+      if (failure.empty())
+        failure = "participant " + describe(p) + " answers from two StepDone writers (" +
+                  handle_to_string(p.done_writer) + ", " + handle_to_string(info.publication_handle) +
+                  "): two processes run as one roster entry; stop the duplicate";
+      return;
+    }
     p.done_writer = info.publication_handle;
     p.has_done_writer = true;
     if (d.status() == msg::DONE_ERROR && failure.empty()) {
       failure = "participant " + describe(p) + " failed: " + d.message().to_string();
+      return;
+    }
+    if (static_cast<int64_t>(d.header().step()) > g_max_stamp) {
+      if (failure.empty())
+        failure = "participant " + describe(p) + " reported outputs stamped " + std::to_string(d.header().step()) +
+                  (g_max_stamp < 0 ? std::string(" before INIT")
+                                   : " while only stamp " + std::to_string(g_max_stamp) + " was granted") +
+                  " (steps out of order)";
       return;
     }
     if (static_cast<int64_t>(d.header().step()) > p.done_step) {
@@ -202,6 +232,7 @@ int TimeMaster::run() {
   auto last_progress = Clock::now();
   for (int64_t k = -1; k < static_cast<int64_t>(end); ++k) {
     current_step_ = static_cast<uint32_t>(std::max<int64_t>(k, 0));
+    g_max_stamp = k + 1;
     if (k < 0)
       publish(msg::RUN_INIT, 0, "");
     else

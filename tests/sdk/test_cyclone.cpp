@@ -165,3 +165,43 @@ TEST(Cyclone, JoinWithAnotherRunIdIsRefusedAndTheRunStopsNamingIt) {
   EXPECT_NE(f.ps[1].wait(15), 0);
   EXPECT_NE(f.ps[3].wait(15), 0);
 }
+
+// Protocol breaches by a participant that does not use aarsim's runtime: the master
+// stops the run (or refuses the participant) with a message naming it.
+
+TEST(Cyclone, StepDoneStampedAheadOfTheGrantStopsTheRunNamingIt) {
+  // GIVEN b reports StepDone stamped 10 after step 5 (granted: outputs stamped 6)
+  // THEN the master aborts at once naming b and the stamps; everyone exits non-zero.
+  Federation f("jump", 195, 5.0, "jump");
+  EXPECT_EQ(f.ps[0].wait(30), 3);
+  const auto log = f.log("time-master");
+  EXPECT_NE(log.find("ABORT: participant 'b' (test"), std::string::npos) << log;
+  EXPECT_NE(log.find("reported outputs stamped 10 while only stamp 6 was granted (steps out of order)"),
+            std::string::npos)
+      << log;
+  EXPECT_EQ(f.ps[1].wait(15), 3);
+  EXPECT_EQ(f.ps[2].wait(15), 3);
+  EXPECT_EQ(f.ps[3].wait(15), 3);
+}
+
+TEST(Cyclone, SecondJoinForOneRosterEntryStopsTheRunNamingIt) {
+  // GIVEN a second Join for b's roster entry from another writer (a duplicate process)
+  // THEN the master aborts naming b instead of mixing two processes' StepDones.
+  Federation f("twice", 196, 20.0, "twice");
+  EXPECT_EQ(f.ps[0].wait(30), 3);
+  const auto log = f.log("time-master");
+  EXPECT_NE(log.find("ABORT: participant 'b' (test"), std::string::npos) << log;
+  EXPECT_TRUE(log.find("joined a second time, from another writer") != std::string::npos ||
+              log.find("answers from two StepDone writers") != std::string::npos)
+      << log;
+}
+
+TEST(Cyclone, JoinClaimingAnotherVehicleIsRefusedAndTheRunStopsNamingIt) {
+  // GIVEN b joins claiming vehicle 7 (the roster gives it 0) THEN its Join is refused
+  // with a message naming it, and the run stops at the join timeout listing b (exit 5).
+  Federation f("vehicle", 197, 2.0, "vehicle", ", join_timeout_s: 3");
+  EXPECT_EQ(f.ps[0].wait(30), 5);
+  const auto log = f.log("time-master");
+  EXPECT_NE(log.find("refused a Join: #2 'b' serves vehicle 7"), std::string::npos) << log;
+  EXPECT_NE(log.find("missing: b (test)"), std::string::npos) << log;
+}

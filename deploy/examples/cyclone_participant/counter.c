@@ -20,7 +20,11 @@
  * --misbehave breaks the protocol on purpose, for the tests of what the others do with a
  * participant that is not built on aarsim's runtime:
  *   future  after each step also writes a TestSignal stamped k + 3 with a wrong value;
- *   runid   joins (and writes everything) with run id + 1. */
+ *   runid   joins (and writes everything) with run id + 1;
+ *   vehicle joins claiming vehicle id 7 (the roster gives test participants 0);
+ *   twice   a duplicate process: joins a second time from a second Join writer and
+ *           answers INIT from a second StepDone writer too;
+ *   jump    at step 5 reports StepDone stamped 10 instead of 6 (steps out of order). */
 #include <inttypes.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -107,7 +111,7 @@ int main(int argc, char **argv) {
     return 2;
   }
   if (!strcmp(misbehave, "runid")) run_id += 1;
-  const int future = !strcmp(misbehave, "future");
+  const int future = !strcmp(misbehave, "future"), jump = !strcmp(misbehave, "jump");
   for (int w = 0; w < WINDOW; ++w)
     for (int p = 0; p < MAX_PEERS; ++p) peers.step[w][p] = -1;
   FILE *trace = trace_path ? fopen(trace_path, "w") : NULL;
@@ -161,7 +165,18 @@ int main(int argc, char **argv) {
   snprintf(join.role, sizeof join.role, "test");
   join.pid = (uint32_t)getpid();
   gethostname(join.host, sizeof join.host - 1);
+  if (!strcmp(misbehave, "vehicle")) join.vehicle_id = 7;
   if (dds_write(wr_join, &join) < 0) die("write Join", -1);
+  dds_entity_t wr_done2 = 0;
+  if (!strcmp(misbehave, "twice")) {
+    dds_qos_t *q = base_qos(1, 512);
+    dds_entity_t wr_join2 = dds_create_writer(pp, t_join, q, NULL);
+    dds_qset_liveliness(q, DDS_LIVELINESS_MANUAL_BY_TOPIC, DDS_SECS(1));
+    wr_done2 = dds_create_writer(pp, t_done, q, NULL);
+    dds_delete_qos(q);
+    join.pid += 1;
+    if (wr_join2 < 0 || dds_write(wr_join2, &join) < 0) die("write the second Join", -1);
+  }
   printf("joined run %lld as #%lld '%s' on domain %d with %d peers\n", run_id, index, name, domain, peers.n);
   fflush(stdout);
 
@@ -238,6 +253,7 @@ int main(int argc, char **argv) {
           if (!initialized) {
             SEND_SIGNAL(0); /* initial outputs stamped 0 */
             SEND_DONE(0);
+            if (wr_done2 > 0) dds_write(wr_done2, &last_done);
             initialized = 1;
             done_step = 0;
           } else if (done_step == 0) {
@@ -301,7 +317,7 @@ int main(int argc, char **argv) {
           value = good;
         }
         SEND_SIGNAL(granted + 1);
-        SEND_DONE(granted + 1);
+        SEND_DONE(jump && granted == 5 ? granted + 5 : granted + 1);
         done_step = granted + 1;
       }
     }
