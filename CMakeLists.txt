@@ -54,6 +54,7 @@ foreach(_d ${_aar_service_dirs})
   endif()
   if(IS_DIRECTORY ${_d} AND EXISTS ${_d}/CMakeLists.txt)
     add_subdirectory(${_d})
+    list(APPEND _aar_added_service_dirs ${_d})
   endif()
 endforeach()
 
@@ -61,11 +62,15 @@ endforeach()
 # Component "sdk": what a third-party module needs (find_package(aarsim) ->
 # aarsim::sdk): IDL, type library, aar_common, headers, QoS profiles, data, aar-scenario.
 # Component "runtime": the service executables.
-foreach(_t aar_time_master aar_test_participant aar_atmosphere aar_tanker aar_receiver aar_sensor
-        aar_guidance)
-  if(TARGET ${_t})
-    install(TARGETS ${_t} COMPONENT runtime RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-  endif()
+# Every executable a service folder defines (aar-time-master, aar-tanker, ...).
+foreach(_d ${_aar_added_service_dirs})
+  get_property(_ts DIRECTORY ${_d} PROPERTY BUILDSYSTEM_TARGETS)
+  foreach(_t ${_ts})
+    get_target_property(_type ${_t} TYPE)
+    if(_type STREQUAL "EXECUTABLE")
+      install(TARGETS ${_t} COMPONENT runtime RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+    endif()
+  endforeach()
 endforeach()
 install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/deploy/qos/ DESTINATION ${CMAKE_INSTALL_DATADIR}/aarsim/qos
   COMPONENT sdk FILES_MATCHING PATTERN "*.xml")
