@@ -73,7 +73,7 @@ def load_campaign(path):
     return c
 
 
-def run_campaign(build, campaign_file, out_dir, jobs, domain_base, run_one):
+def run_campaign(build, campaign_file, out_dir, jobs, domain_base, run_one, in_process=False):
     try:
         c = load_campaign(campaign_file)
     except (ValueError, yaml.YAMLError) as e:
@@ -97,7 +97,8 @@ def run_campaign(build, campaign_file, out_dir, jobs, domain_base, run_one):
         f.write_text(yaml.safe_dump(doc, sort_keys=False))
         files.append(f)
     print(f"aar campaign '{c['name']}': {len(grid)} runs ({len(c['strategies'])} strategies x "
-          f"{len(c['turbulence'])} turbulence levels x {len(c['seed_list'])} seeds), {jobs} at once; "
+          f"{len(c['turbulence'])} turbulence levels x {len(c['seed_list'])} seeds), {jobs} at once"
+          f"{' in-process (no DDS)' if in_process else ' as DDS federations'}; "
           f"results in {out}", file=sys.stderr)
 
     free_domains = list(range(domain_base, domain_base + jobs))
@@ -110,7 +111,7 @@ def run_campaign(build, campaign_file, out_dir, jobs, domain_base, run_one):
             dom = free_domains.pop()
         try:
             code, run_dir, summary = run_one(build, files[i], out / "runs" / files[i].stem, domain=dom, quiet=True,
-                                             plots=False)
+                                             plots=False, in_process=in_process)
         finally:
             with lock:
                 free_domains.append(dom)
@@ -154,6 +155,7 @@ def run_campaign(build, campaign_file, out_dir, jobs, domain_base, run_one):
                           "success_rate": (k / n) if n else None, "ci95": [lo, hi]})
             curves[(s, t)] = {i: sum(v) / len(v) for i, v in sorted(per_attempt.items())}
     doc = {"campaign": c["name"], "count_from_attempt": c["count_from_attempt"],
+           "mode": "in-process" if in_process else "federations on separate DDS domains",
            "success_definition": "Delta R(T) < R_C for attempts with index >= count_from_attempt; aborted = failure",
            "wall_s": wall, "runs_per_minute": len(grid) / wall * 60.0, "cells": cells, "runs": runs}
     (out / "campaign.json").write_text(json.dumps(doc, indent=1) + "\n")
