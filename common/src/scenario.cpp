@@ -270,6 +270,92 @@ Scenario Scenario::parse(const std::string& text, const std::string& origin) {
   return s;
 }
 
+namespace {
+
+// '*' matches any run of characters (placement patterns such as "*-2").
+bool glob_match(const std::string& pat, const std::string& s) {
+  size_t p = 0, i = 0, star = std::string::npos, mark = 0;
+  while (i < s.size()) {
+    if (p < pat.size() && pat[p] == s[i]) {
+      ++p, ++i;
+    } else if (p < pat.size() && pat[p] == '*') {
+      star = p++, mark = i;
+    } else if (star != std::string::npos) {
+      p = star + 1, i = ++mark;
+    } else {
+      return false;
+    }
+  }
+  while (p < pat.size() && pat[p] == '*') ++p;
+  return p == pat.size();
+}
+
+// deployment (schema_deployment.cpp): host of each roster entry. First place[] rule
+// that matches wins; then an explicit participants[].host other than "local"; then
+// default_host (or the first host). Without a deployment section nothing changes.
+void place_on_hosts(const YAML::Node& root_, const std::string& origin_, std::vector<RosterEntry>& roster_) {
+  const YAML::Node dep = root_["deployment"];
+  if (!dep || !dep.IsMap()) return;
+  const std::string where = origin_ + ": key 'deployment.";
+  std::set<std::string> hosts;
+  std::string first;
+  for (size_t i = 0; i < dep["hosts"].size(); ++i) {
+    const std::string n = dep["hosts"][i]["name"].as<std::string>();
+    if (n.empty() || n == "local")
+      throw ScenarioError(where + "hosts[" + std::to_string(i) + "].name': '" + n +
+                          "' is reserved; give the host a name such as h1");
+    if (!hosts.insert(n).second)
+      throw ScenarioError(where + "hosts[" + std::to_string(i) + "].name': host '" + n + "' appears twice");
+    if (first.empty()) first = n;
+  }
+  auto known = [&](const std::string& h, const std::string& key) {
+    if (hosts.count(h)) return;
+    std::string names;
+    for (const auto& n : hosts) names += (names.empty() ? "" : ", ") + n;
+    throw ScenarioError(where + key + "': host '" + h + "' is not in deployment.hosts (" +
+                        (names.empty() ? std::string("none declared") : names) + ")");
+  };
+  std::string fallback = dep["default_host"].as<std::string>();
+  if (fallback.empty()) fallback = first;
+  else known(fallback, "default_host");
+  const YAML::Node place = dep["place"];
+  std::vector<bool> used(place.size(), false);
+  for (auto& e : roster_) {
+    bool placed = false;
+    for (size_t i = 0; i < place.size() && !placed; ++i) {
+      if (!glob_match(place[i]["participant"].as<std::string>(), e.name)) continue;
+      const std::string h = place[i]["host"].as<std::string>();
+      known(h, "place[" + std::to_string(i) + "].host");
+      e.host = h;
+      used[i] = placed = true;
+    }
+    if (placed) continue;
+    if (e.host != "local" && !hosts.empty()) known(e.host, "(participants[].host of " + e.name + ")");
+    if (e.host == "local" && !fallback.empty()) e.host = fallback;
+  }
+  for (size_t i = 0; i < place.size(); ++i)
+    if (!used[i]) {
+      std::string names;
+      for (const auto& e : roster_) names += (names.empty() ? "" : ", ") + e.name;
+      throw ScenarioError(where + "place[" + std::to_string(i) + "].participant': '" +
+                          place[i]["participant"].as<std::string>() + "' matches no participant, or only ones an "
+                          "earlier rule placed (roster: " + names + ")");
+    }
+  const std::string ds = dep["discovery_server"].as<std::string>();
+  if (!ds.empty()) {
+    const std::string h = ds.substr(0, ds.find(':'));
+    const bool ip = !h.empty() && h.find_first_not_of("0123456789.") == std::string::npos;
+    if (!ip) known(h, "discovery_server");
+    if (ds.find(':') != std::string::npos) {
+      const std::string port = ds.substr(ds.find(':') + 1);
+      if (port.empty() || port.find_first_not_of("0123456789") != std::string::npos || std::stol(port) > 65535)
+        throw ScenarioError(where + "discovery_server': port '" + port + "' is not a UDP port (HOST[:PORT])");
+    }
+  }
+}
+
+}  // namespace
+
 void Scenario::build_roster() {
   roster_.clear();
   auto add = [&](const std::string& name, const std::string& role, uint16_t vid, const std::string& host) {
@@ -295,6 +381,7 @@ void Scenario::build_roster() {
         throw ScenarioError(origin_ + ": key 'participants[" + std::to_string(i) + "].name': duplicate name '" + n + "'");
       add(n, ps[i]["role"].as<std::string>(), ps[i]["vehicle_id"].as<uint16_t>(), ps[i]["host"].as<std::string>());
     }
+    place_on_hosts(root_, origin_, roster_);
     return;
   }
   add("time-master", "time_master", 0, "local");
@@ -306,6 +393,7 @@ void Scenario::build_roster() {
     add("guidance-" + std::to_string(id), "guidance", id, "local");
   }
   if (root_["run"]["recorder"].as<bool>()) add("recorder", "recorder", 0, "local");
+  place_on_hosts(root_, origin_, roster_);
 }
 
 YAML::Node Scenario::node(const std::string& path) const {

@@ -14,6 +14,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import federation  # noqa: E402
+import hosts  # noqa: E402
 import results  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -24,32 +25,83 @@ def stamp():
     return datetime.datetime.now().strftime("%Y%m%d-%H%M%S")
 
 
-def run_one(build, scenario, out_dir=None, domain=None, quiet=False, plots=True, debug=False):
-    """Runs one federation; returns (exit code, run dir, summary or None)."""
+def run_one(build, scenario, out_dir=None, domain=None, quiet=False, plots=True, debug=False,
+            host=None, deployment=None, all_hosts=None, netns_tag=None, in_process=False):
+    """Runs one federation; returns (exit code, run dir, summary or None).
+
+    Distributed runs (hosts.py): `deployment` a deployment file replacing the scenario's
+    section; `host` starts only that host's part; all_hosts="netns" starts every host in
+    its own network namespace here."""
     scenario = Path(scenario)
+    tmp = False
     try:
-        info = federation.check_scenario(build, scenario)
-    except federation.ScenarioInvalid as e:
+        src, tmp = hosts.prepare_scenario(scenario, deployment)
+        info = federation.check_scenario(build, src)
+    except (federation.ScenarioInvalid, hosts.DeploymentError, OSError) as e:
         print(f"aar run: {e}\naar run: nothing was started.", file=sys.stderr)
         return 2, None, None
     run_dir = Path(out_dir) if out_dir else ROOT / "results" / f"{info['name']}-{stamp()}"
     run_dir.mkdir(parents=True, exist_ok=True)
     eff = run_dir / "scenario.yaml"
-    info = federation.check_scenario(build, scenario, effective=eff)
+    info = federation.check_scenario(build, src, effective=eff)
+    if tmp:
+        os.unlink(src)
     if domain is not None:
         info["domain"] = domain
+    dep = hosts.Deployment(eff)
+    placed = {e["host"] for e in info["roster"]}
+    if host is not None and host not in placed:
+        print(f"aar run: --host {host}: no participant is placed on it (hosts with participants: "
+              f"{', '.join(sorted(placed))}); nothing was started.", file=sys.stderr)
+        return 2, None, None
     if not quiet:
+        part = f" (the part on host {host})" if host else (" over hosts " + ", ".join(sorted(placed))
+                                                              if dep.present else "")
         print(f"aar run: scenario '{info['name']}' ({scenario}), seed {info['seed']}, "
-              f"{info['end_step']} steps of {info['dt_s']} s, {len(info['roster'])} processes on DDS domain "
+              f"{info['end_step']} steps of {info['dt_s']} s, {len(info['roster'])} processes{part} on DDS domain "
               f"{info['domain']}\naar run: run folder {run_dir}", file=sys.stderr)
-    fed = federation.Federation(build, eff, run_dir, info, domain=domain, show_progress=not quiet, debug=debug)
+    env, wrap, ns, server = None, None, None, None
     try:
-        fed.start()
-        codes = fed.wait()
-    except KeyboardInterrupt:
-        fed.kill()
-        print("\naar run: interrupted; processes stopped", file=sys.stderr)
-        return 130, run_dir, None
+        if all_hosts == "netns":
+            ns = hosts.Netns(dep, netns_tag)
+            wrap = lambda e: ns.prefix(e["host"])  # noqa: E731
+            if not quiet:
+                print("aar run: network namespaces " + ", ".join(f"{h}={n} ({dep.address(h)})"
+                                                                 for h, n in ns.ns.items()), file=sys.stderr)
+        if dep.server is not None:
+            srv = dep.server
+            local_run = host is None and all_hosts is None
+            # Everything on this machine: the server (and its clients) on loopback.
+            address = "127.0.0.1" if local_run and srv["host"] else srv["address"]
+            env = dict(os.environ, AAR_QOS_DIR=str(hosts.write_discovery_qos(run_dir, address, srv["port"],
+                                                                             srv["id"])))
+            if srv["host"] and (local_run or all_hosts == "netns" or host == srv["host"]):
+                server = hosts.DiscoveryServer(run_dir, address, srv["port"], srv["id"],
+                                               ns.prefix(srv["host"]) if ns else ())
+                if not quiet:
+                    print(f"aar run: discovery server {server.where}"
+                          + (f" on host {srv['host']}" if srv["host"] else ""), file=sys.stderr)
+        fed = federation.Federation(build, eff, run_dir, info, domain=domain, show_progress=not quiet,
+                                    debug=debug, only_hosts=None if host is None else {host}, wrap=wrap, env=env,
+                                    in_process=in_process)
+        try:
+            fed.start()
+            codes = fed.wait()
+        except KeyboardInterrupt:
+            fed.kill()
+            print("\naar run: interrupted; processes stopped", file=sys.stderr)
+            return 130, run_dir, None
+        if ns is not None:
+            (run_dir / "netns_tx_packets.json").write_text(
+                json.dumps({h: ns.tx_packets(h) for h in ns.ns}, indent=1) + "\n")
+    except hosts.DeploymentError as e:
+        print(f"aar run: {e}\naar run: nothing was started.", file=sys.stderr)
+        return 2, run_dir, None
+    finally:
+        if server is not None:
+            server.stop()
+        if ns is not None:
+            ns.close()
     (run_dir / "exit_codes.json").write_text(json.dumps(codes, indent=1) + "\n")
     (run_dir / "cpu_seconds.json").write_text(json.dumps(fed.cpu_s, indent=1) + "\n")
     failure = fed.first_failure(codes)
@@ -60,7 +112,9 @@ def run_one(build, scenario, out_dir=None, domain=None, quiet=False, plots=True,
         print(f"aar run: could not write summary.json: {e}", file=sys.stderr)
     if failure:
         name, code, why = failure
-        print(f"aar run: FAILED: {name} exited {code} ({federation.EXIT_CODES.get(code, 'signal')}): {why}",
+        where = {e["name"]: e["host"] for e in info["roster"]}.get(name, "local")
+        on = "" if where == "local" else f" on host {where}"
+        print(f"aar run: FAILED: {name}{on} exited {code} ({federation.EXIT_CODES.get(code, 'signal')}): {why}",
               file=sys.stderr)
         f, tail = fed.log_tail(name)
         if f:
@@ -93,16 +147,29 @@ def main():
     r.add_argument("--quiet", action="store_true")
     r.add_argument("--no-plots", action="store_true")
     r.add_argument("--debug", action="store_true", help="stretch deadlines (breakpoints)")
+    r.add_argument("--in-process", action="store_true",
+                   help="compose every service in one process without DDS (same results, faster)")
+    r.add_argument("--deployment", help="deployment file (deploy/deployments/*.yaml) replacing the scenario's "
+                   "deployment section")
+    r.add_argument("--host", help="start only the participants placed on this host (deployment.place)")
+    r.add_argument("--all-hosts-netns", action="store_true",
+                   help="start every host's part here, each host in its own network namespace (root)")
+    r.add_argument("--all-hosts-ssh", action="store_true",
+                   help="start every host's part on that host over ssh (deploy/aar run ... --host NAME)")
+    r.add_argument("--netns-tag", help="name tag of the namespaces of --all-hosts-netns (default: pid)")
     c = sub.add_parser("campaign", help="Monte Carlo campaign")
     c.add_argument("campaign", nargs="?", default=str(ROOT / "deploy" / "campaigns" / "table2.yaml"))
     c.add_argument("--out")
     c.add_argument("--jobs", type=int, default=max(1, (os.cpu_count() or 2)))
     c.add_argument("--domain-base", type=int, default=100)
+    c.add_argument("--in-process", action="store_true",
+                   help="run each federation as one in-process composition (no DDS; same results, faster)")
     k = sub.add_parser("check", help="validate a scenario")
     k.add_argument("scenario")
     b = sub.add_parser("bench", help="benchmarks")
-    b.add_argument("what", choices=["lockstep"])
+    b.add_argument("what", choices=["lockstep", "scale"])
     b.add_argument("--steps", type=int, default=3000)
+    b.add_argument("--duration", type=float, default=10.0, help="scale: simulated seconds per run")
     p = sub.add_parser("replay", help="publish recorded topics (MCAP) into a federation next to live services")
     p.add_argument("file")
     p.add_argument("--topics", help="comma-separated topics to replay (default: inputs of --replace)")
@@ -112,7 +179,18 @@ def main():
     a = ap.parse_args()
 
     if a.cmd == "run":
-        code, run_dir, summary = run_one(a.build, a.scenario, a.out, a.domain, a.quiet, not a.no_plots, a.debug)
+        if a.all_hosts_ssh:
+            src, tmp = hosts.prepare_scenario(a.scenario, a.deployment)
+            eff = Path(src).with_suffix(".effective.yaml")
+            federation.check_scenario(a.build, src, effective=eff)
+            extra = [x for x, on in (("--quiet", a.quiet), ("--no-plots", a.no_plots)) if on]
+            if a.domain is not None:
+                extra += ["--domain", str(a.domain)]
+            sys.exit(hosts.ssh_all(hosts.Deployment(eff), a.scenario, a.deployment, a.out, extra))
+        code, run_dir, summary = run_one(a.build, a.scenario, a.out, a.domain, a.quiet, not a.no_plots, a.debug,
+                                         host=a.host, deployment=a.deployment,
+                                         all_hosts="netns" if a.all_hosts_netns else None, netns_tag=a.netns_tag,
+                                         in_process=a.in_process)
         sys.exit(code)
     if a.cmd == "check":
         try:
@@ -125,9 +203,11 @@ def main():
         sys.exit(0)
     if a.cmd == "campaign":
         import campaign
-        sys.exit(campaign.run_campaign(a.build, a.campaign, a.out, a.jobs, a.domain_base, run_one))
+        sys.exit(campaign.run_campaign(a.build, a.campaign, a.out, a.jobs, a.domain_base, run_one, a.in_process))
     if a.cmd == "bench":
         import bench
+        if a.what == "scale":
+            sys.exit(bench.scale(a.build, a.duration, run_one))
         sys.exit(bench.lockstep(a.build, a.steps))
     if a.cmd == "replay":
         import replay

@@ -8,6 +8,7 @@ For 1, 3 and 5 participant processes it measures, one after the other on this ma
 and prints median microseconds per step, steps per second and the ratio lockstep /
 dds-bare. Figures vary by about +-25 % with the machine's load: compare within a run.
 """
+import os
 import re
 import subprocess
 import tempfile
@@ -63,3 +64,49 @@ def lockstep(build, steps):
         print(f"{n:>7} | {thr[0]:7.1f} ({thr[1]:6.1f}) | {bare[0]:7.1f} ({bare[1]:6.1f}) | "
               f"{lock[0]:7.1f} ({lock[1]:6.1f}) | {1e6 / lock[0]:8.0f} | {lock[0] / bare[0]:.2f}")
     return 0
+
+
+def scale_scenario(n, duration_s, domain):
+    """n reduced receivers on one tanker with n hoses 5 m apart sideways (y = -2.5 (n-1)
+    ... +2.5 (n-1) m; 8 receivers span 35 m, about the KC-135's 39.9 m wing), each with
+    the short docking cycle of deploy/scenarios/multi-3.yaml."""
+    drogues, receivers = [], []
+    for i in range(n):
+        y = (i - (n - 1) / 2.0) * 5.0
+        drogues.append(f"    - {{id: {i + 1}, mount_m: [{-10 + 0.4 * abs(y):.2f}, {y:.2f}, 1]}}\n")
+        receivers.append(f"  - {{id: {i + 1}, drogue: {i + 1}, model: reduced, start_d_m: [-6, 0, 0], "
+                         f"guidance: {{strategy: {1 + i % 3}, attempts: 2, standby_m: 4, observe_s: 2, "
+                         f"closing_speed_mps: 1.0, start_s: 2, cycle_s: 13}}}}\n")
+    return (f"name: scale-{n}\nseed: 7\nrun: {{dt_s: 0.01, duration_s: {duration_s}, domain: {domain}}}\n"
+            "atmosphere: {turbulence: {level: light}, wake: {enabled: true}}\n"
+            "tanker:\n  speed_mps: 120\n  altitude_m: 3000\n  drogues:\n" + "".join(drogues)
+            + "receivers:\n" + "".join(receivers))
+
+
+def scale(build, duration_s, run_one, counts=(1, 2, 4, 8)):
+    """`deploy/aar bench scale`: wall time per simulated second for 1, 2, 4, 8 receivers."""
+    import json
+    rows = []
+    with tempfile.TemporaryDirectory() as d:
+        for i, n in enumerate(counts):
+            scen = Path(d) / f"scale-{n}.yaml"
+            scen.write_text(scale_scenario(n, duration_s, 226 + i % 4))
+            code, run_dir, summary = run_one(build, scen, Path(d) / f"run-{n}", quiet=True, plots=False)
+            run = (summary or {}).get("run") or {}
+            cpu = {}
+            try:
+                cpu = json.loads((Path(run_dir) / "cpu_seconds.json").read_text())
+            except (OSError, TypeError, ValueError):
+                pass
+            sim = run.get("sim_time_s") or float("nan")
+            procs = len(cpu)
+            rows.append((n, code, procs, run.get("wall_s", float("nan")) / sim, sum(cpu.values()) / sim,
+                         cpu.get("tanker", float("nan")) / sim, run.get("steps_per_s", float("nan"))))
+    print(f"scale: n reduced receivers (n hoses on one tanker), {duration_s} s simulated, dt 0.01 s, one run each, "
+          f"{os.cpu_count()} cores")
+    print(f"{'receivers':>9} | {'processes':>9} | {'wall s / sim s':>14} | {'CPU s / sim s':>13} | "
+          f"{'tanker CPU':>10} | {'steps/s':>8} | result")
+    for n, code, procs, wall, cpu, tank, sps in rows:
+        print(f"{n:>9} | {procs:>9} | {wall:14.3f} | {cpu:13.3f} | {tank:10.3f} | {sps:8.0f} | "
+              f"{'ok' if code == 0 else f'exit {code}'}")
+    return 0 if all(r[1] == 0 for r in rows) else 1

@@ -73,7 +73,8 @@ SUMMARY_RE = re.compile(r"summary: (\d+) steps, simulated ([0-9.]+) s, wall ([0-
 
 class Federation:
     def __init__(self, build, scenario_file, run_dir, info, domain=None, show_progress=True, debug=False,
-                 only_hosts=None):
+                 only_hosts=None, wrap=None, env=None, in_process=False):
+        self.in_process = in_process  # one aar-federation process instead of the roster
         self.build = build
         self.scenario = str(scenario_file)
         self.run_dir = Path(run_dir)
@@ -82,6 +83,8 @@ class Federation:
         self.show_progress = show_progress
         self.debug = debug
         self.only_hosts = only_hosts
+        self.wrap = wrap  # entry -> command prefix (e.g. ip netns exec NS), hosts.py
+        self.env = env    # environment of the processes (None: inherited)
         self.procs = {}
         self.master_summary = None
         self.abort_reason = None
@@ -93,10 +96,20 @@ class Federation:
             cmd += ["--domain", str(self.domain)]
         if self.debug:
             cmd.append("--debug")
-        return cmd
+        return (self.wrap(entry) if self.wrap else []) + cmd
 
     def start(self):
         self.run_dir.mkdir(parents=True, exist_ok=True)
+        if self.in_process:
+            # One process: aar-federation composes every node without DDS; it prints the
+            # master's summary line, so the rest of this class works unchanged.
+            e = {"name": "in-process", "role": "time_master"}
+            cmd = [str(Path(self.build) / "bin" / "aar-federation"), "--scenario", self.scenario,
+                   "--run-dir", str(self.run_dir)]
+            self.procs[e["name"]] = (subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                                                      text=True, bufsize=1, start_new_session=True), e)
+            self.t0 = time.monotonic()
+            return
         roster = [e for e in self.info["roster"]
                   if self.only_hosts is None or e["host"] in self.only_hosts]
         for e in roster:
@@ -109,11 +122,12 @@ class Federation:
             cmd = self._cmd(e) + ["--quiet"]
             out = open(self.run_dir / f"{e['name']}.console", "w")
             self.procs[e["name"]] = (subprocess.Popen(cmd, stdout=out, stderr=subprocess.STDOUT,
-                                                      start_new_session=True), e)
+                                                      start_new_session=True, env=self.env), e)
         for e in master:
             cmd = self._cmd(e)
             self.procs[e["name"]] = (subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                                                      text=True, bufsize=1, start_new_session=True), e)
+                                                      text=True, bufsize=1, start_new_session=True,
+                                                      env=self.env), e)
         self.t0 = time.monotonic()
 
     def _progress_line(self, t, total, rtf):
@@ -132,7 +146,7 @@ class Federation:
     def wait(self):
         """Wait for every process; returns {name: exit code}."""
         master_names = [n for n, (p, e) in self.procs.items() if e["role"] == "time_master"]
-        mlog = open(self.run_dir / "time-master.console", "w") if master_names else None
+        mlog = open(self.run_dir / f"{master_names[0]}.console", "w") if master_names else None
         if master_names:
             mp = self.procs[master_names[0]][0]
             for line in mp.stdout:
@@ -157,7 +171,9 @@ class Federation:
                 sys.stderr.write("\n")
         codes = {}
         self.cpu_s = {}
-        deadline = time.monotonic() + 10.0
+        # Without the master here (--host of another host's part) the run lasts as long
+        # as the master elsewhere says: wait without a deadline.
+        deadline = time.monotonic() + 10.0 if master_names else float("inf")
         for name, (p, e) in self.procs.items():
             code, ru = self._reap(p, deadline)
             codes[name] = code
