@@ -3,7 +3,7 @@
 name: table2-base
 description: "base of the Table 2 campaign"
 seed: 1
-run: {dt_s: 0.01, duration_s: 620}
+run: {dt_s: 0.01, duration_s: 530}
 atmosphere:
   turbulence: {level: light}
   wake: {enabled: true}
@@ -13,4 +13,4 @@ receivers:
     drogue: 1
     model: reduced
     maneuverability: high
-    guidance: {strategy: 2, attempts: 12, initial_value: false, store_save: false}
+    guidance: {strategy: 2, attempts: 10, initial_value: false, store_save: false}

@@ -5,5 +5,5 @@ description: "paper Table 2: success rate per strategy and turbulence level"
 base: campaign-base.yaml
 strategies: [1, 2, 3]
 turbulence: [small, light, moderate]
-seeds: 2
+seeds: 3
 count_from_attempt: 4
