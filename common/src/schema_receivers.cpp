@@ -25,6 +25,8 @@ std::vector<Param> receivers_section() {
        "the last valid one is kept"},
       {"receivers[].velocity_limit_mps", T::Float, "20", 0.1, 1000, "m/s",
        "a reference velocity (drogue frame) faster than this (or NaN) is refused"},
+      {"receivers[].record_csv", T::Bool, "false", 0, 0, "",
+       "write receiver-<id>.csv in the run folder: inputs and state every step (for replay)"},
       {"receivers[].autopilot", T::Section, "", 0, 0, "", "F-16 probe-position autopilot (PI-LQR)"},
       {"receivers[].autopilot.max_position_error_m", T::Float, "5", 0.1, 100, "m",
        "clamp of the probe position error fed back, per axis"},

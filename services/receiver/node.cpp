@@ -3,6 +3,9 @@
 #include <cmath>
 #include <string>
 
+#include <iterator>
+#include <spdlog/fmt/fmt.h>
+
 #include "aar/physics/isa.h"
 #include "f16_receiver.h"
 #include "reduced_receiver.h"
@@ -101,6 +104,15 @@ void ReceiverNode::configure(NodeContext& ctx) {
   drogue_in_ = &ctx.input<msg::DrogueState>();
   drogue_in_->expect(drogue_id_);
   out_ = &ctx.output<msg::ReceiverState>();
+  if (sc.get<bool>(r + "record_csv")) {
+    const auto path = ctx.run_dir() / ("receiver-" + std::to_string(id_) + ".csv");
+    csv_.open(path);
+    if (!csv_) throw ScenarioError(r + "record_csv: cannot write " + path.string());
+    csv_ << "t,ref_x,ref_y,ref_z,refv_x,refv_y,refv_z,origin_n,origin_e,origin_d,wind_n,wind_e,wind_d,"
+            "turb_p,turb_q,turb_r,density,speed_of_sound,probe_x,probe_y,probe_z,phi,theta,psi,p,q,r,"
+            "airspeed,alpha,beta,throttle,el,ail,rdr,el_cmd,ail_cmd,rdr_cmd,xi_n,xi_e,xi_up\n";
+    ctx.log().info("receiver {}: recording {}", id_, path.string());
+  }
 }
 
 void ReceiverNode::publish(const Eigen::Vector3d& origin_ned) {
@@ -175,9 +187,38 @@ void ReceiverNode::step(NodeContext& ctx, const StepInfo& s) {
     throw InputError("receiver " + std::to_string(id_) + ": step " + std::to_string(s.k) + ": " + e.what());
   }
   publish(origin + v_origin * s.dt);
+  if (csv_.is_open()) {
+    const ReceiverOutputs o = model_->outputs();
+    const Eigen::Vector3d pd = o.probe_ned - (origin + v_origin * s.dt);
+    Controls c{};
+    Eigen::Vector3d xi = Eigen::Vector3d::Zero();
+    if (const auto* f = dynamic_cast<const F16Receiver*>(model_.get())) {
+      c = f->last_command();
+      xi = f->autopilot().integrals();
+    }
+    fmt::memory_buffer b;
+    auto v3 = [&](const Eigen::Vector3d& v) { fmt::format_to(std::back_inserter(b), ",{},{},{}", v.x(), v.y(), v.z()); };
+    fmt::format_to(std::back_inserter(b), "{}", s.t);
+    v3(ref_d_);
+    v3(ref_vel_d_);
+    v3(origin);
+    v3(in.wind_ned);
+    v3(in.turb_pqr);
+    fmt::format_to(std::back_inserter(b), ",{},{}", in.density, in.speed_of_sound);
+    v3(pd);
+    v3(o.euler);
+    v3(o.pqr);
+    fmt::format_to(std::back_inserter(b), ",{},{},{},{}", o.airspeed, o.alpha, o.beta, o.throttle);
+    v3(o.surfaces);
+    fmt::format_to(std::back_inserter(b), ",{},{},{}", c.el, c.ail, c.rdr);
+    v3(xi);
+    b.push_back('\n');
+    csv_.write(b.data(), static_cast<std::streamsize>(b.size()));
+  }
 }
 
 void ReceiverNode::finish(NodeContext& ctx, bool completed) {
+  if (csv_.is_open()) csv_.close();
   ctx.log().info("receiver {}: {} run; {} guidance references refused", id_,
                  completed ? "completed" : "aborted", refused_);
 }

@@ -15,7 +15,13 @@
 // reference is kept. Non-finite wind or drogue inputs stop the run (InputError).
 // probe_d of the output = probe_ned(t_k+1) - origin(t_k+1), origin(t_k+1) =
 // origin_ned(t_k) + (V_T, 0, 0) dt.
+// receivers[i].record_csv: true writes <run_dir>/receiver-<id>.csv, one line per step with
+// the inputs of step k (reference, its velocity, drogue origin, wind, turbulence rates,
+// density) and the state after it (probe_d, attitude, rates, air data, surfaces and their
+// commands, integrals), full precision, so a run can be replayed without DDS
+// (tests/receiver/replay.cpp).
 #include <cstdint>
+#include <fstream>
 #include <memory>
 
 #include "aar/node.h"
@@ -46,6 +52,7 @@ class ReceiverNode : public Node {
   Input<msg::DrogueState>* drogue_in_ = nullptr;
   Output<msg::ReceiverState>* out_ = nullptr;
   spdlog::logger* log_ = nullptr;
+  std::ofstream csv_;
 };
 
 }  // namespace aar::receiver

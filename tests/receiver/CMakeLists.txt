@@ -5,3 +5,8 @@ target_link_libraries(test_receiver_model PRIVATE aar_receiver_model nlohmann_js
 target_compile_definitions(test_receiver_model PRIVATE
   AAR_F16_REFERENCE_FILE="${AAR_DATA_DIR}/f16_reference_trim.json")
 gtest_discover_tests(test_receiver_model DISCOVERY_TIMEOUT 60)
+
+# Offline replay of a recorded receiver run (receivers[].record_csv): a study tool.
+add_executable(aar_receiver_replay replay.cpp)
+target_link_libraries(aar_receiver_replay PRIVATE aar_receiver_model)
+set_target_properties(aar_receiver_replay PROPERTIES OUTPUT_NAME aar-receiver-replay)

@@ -212,10 +212,9 @@ TEST(Autopilot, ApproachRampIsTrackedWithVelocityFeedForward) {
 
 // Strategy 2: the probe follows the drogue's oscillation (period 4 s, 0.3 m in y and z,
 // reference and velocity from the drogue). High class: the probe's oscillation amplitude
-// is that of the drogue within -30 %/+60 % in y, +100 % in z (measured +50 % in y, +94 %
-// in z incl. the bank coupling from y; the command filter
-// and the inner loop peak near 1.6 rad/s); the error is reported, not bounded (it is of
-// the order of the amplitude: phase lag; acceleration feed-forward would be needed).
+// is that of the drogue within -30 %/+60 % in y, +100 % in z (measured 0.25 / 0.22 m:
+// only the x reference velocity is fed into the command filter, so the y, z reference is
+// low-passed; the error is reported, not bounded: ~1.3 x the amplitude, phase lag).
 TEST(Autopilot, HighClassFollowsDrogueOscillation) {
   const F16ReceiverConfig c = paper_condition(Maneuverability::High);
   F16Receiver r(c);
@@ -242,7 +241,9 @@ TEST(Autopilot, HighClassFollowsDrogueOscillation) {
   EXPECT_GT(amp_y, 0.7 * a);
   EXPECT_LT(amp_y, 1.6 * a);
   EXPECT_GT(amp_z, 0.7 * a);
-  EXPECT_LT(amp_z, 2.0 * a);  // z also carries the bank-induced coupling from y (~0.15 m)
+  EXPECT_LT(amp_z, 2.0 * a);
+  EXPECT_LT(max_err_y, 2.0 * a);  // bounded: the combined y + z motion once diverged
+  EXPECT_LT(max_err_z, 2.0 * a);  // z also carries the bank-induced coupling from y (~0.15 m)
 }
 
 // Per-step cost: the federation runs 100 Hz for minutes. Counted in right-hand-side

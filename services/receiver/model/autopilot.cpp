@@ -59,7 +59,7 @@ double class_reference_bandwidth(Maneuverability m) {
 ClassFigures class_figures(Maneuverability m) {
   // Documented bounds (header table plus margins): rise, overshoot fraction, settling.
   switch (m) {
-    case Maneuverability::High: return {1.8, 0.05, 2.6, 1.3, 0.02, 2.0};
+    case Maneuverability::High: return {1.8, 0.07, 2.8, 1.3, 0.02, 2.0};
     case Maneuverability::Medium: return {3.5, 0.02, 5.2, 3.4, 0.02, 5.2};
     case Maneuverability::Low: return {7.2, 0.02, 10.5, 7.2, 0.02, 10.5};
   }
@@ -76,9 +76,21 @@ Vec16 ProbeAutopilot::design_state(const StateVec& x, const Wind& wind) const {
   const Eigen::Vector3d va = Eigen::Vector3d(x[kU], x[kV], x[kW]) - R * wind.wind_ned;
   const Eigen::Vector3d pr = Eigen::Vector3d(x[kN], x[kE], x[kD]) + R.transpose() * cfg_.probe_b;
   const double vt = va.norm();
+  // Rates: Euler-angle rates (phi', theta', psi') instead of the body rates: equal to
+  // first order at wings-level trim, but a steady banked turn (q = psi' sin phi cos theta,
+  // r = psi' cos phi cos theta) is then no pitch/yaw-rate error, so the decoupled
+  // longitudinal and lateral laws do not fight each other in a bank (with body rates the
+  // high class diverged when y and z were tracked together, 0.3 m at a 4 s period).
+  double r1 = x[kP], r2 = x[kQ], r3 = x[kR];
+  if (cfg_.euler_rate_feedback) {
+    const double sf = std::sin(x[kPhi]), cf = std::cos(x[kPhi]), ct = std::cos(x[kTheta]), tt = std::tan(x[kTheta]);
+    r1 = x[kP] + tt * (x[kQ] * sf + x[kR] * cf);
+    r2 = x[kQ] * cf - x[kR] * sf;
+    r3 = (x[kQ] * sf + x[kR] * cf) / ct;
+  }
   Vec16 z;
   z << pr.x(), pr.y(), -pr.z(), vt, std::atan2(va.z(), va.x()), std::asin(va.y() / vt), x[kPhi],
-      x[kTheta], x[kPsi], x[kP], x[kQ], x[kR], x[kPow], x[kEl], x[kAil], x[kRdr];
+      x[kTheta], x[kPsi], r1, r2, r3, x[kPow], x[kEl], x[kAil], x[kRdr];
   return z;
 }
 
@@ -164,8 +176,7 @@ Controls ProbeAutopilot::command(const StateVec& x, const Wind& wind, const Eige
   // Inertial (ground-relative) V, alpha, beta are fed back (an INS, not air data): a
   // sudden wind is then a force disturbance that the integrals remove, instead of a
   // sideslip step that drives the surfaces into their rate limits.
-  (void)wind;
-  const Vec16 z = design_state(x, Wind{});
+  const Vec16 z = design_state(x, cfg_.air_relative_feedback ? wind : Wind{});
   // Command filter (second order per axis, with the reference velocity fed forward):
   //   r_f'' = w^2 (r - r_f) + 2 zeta w (r' - r_f'); starts at the probe, at rest relative
   //   to the reference. Its output (r_f, r_f') is what the loop tracks.
@@ -174,9 +185,19 @@ Controls ProbeAutopilot::command(const StateVec& x, const Wind& wind, const Eige
     rf_vel_ = target_vel_in;
     rf_init_ = true;
   }
+  // Only the x (closing) velocity of the reference is fed into the filter by default
+  // (filter_velocity_gain = 0 for y, z): in Strategy 2 the y, z reference is the measured
+  // drogue, rate-limited, so its velocity is the staircase of 30 Hz measurements; fed
+  // through the filter it made the aircraft chase every drogue motion near the loop's
+  // lightly damped lateral/longitudinal modes (-0.75 +- 2.4j, -1.1 +- 3.0j rad/s), and in
+  // the federation under light turbulence the bank/pitch oscillation grew until the
+  // aircraft departed (reproduced offline by tests/receiver/replay.cpp on the recorded
+  // inputs: bounded without the y, z velocity term, divergent with it even in still air).
   // The filter is propagated as its deviation e = r_f - r from the reference moving at
   // constant velocity over the step (exact for ramps): e'' = -w^2 e - 2 zeta w e'.
-  Eigen::Vector3d e_f = rf_pos_ - target_in, ed_f = rf_vel_ - target_vel_in;
+  const Eigen::Vector3d v_frame(target_vel_in.x(), v_trim_ned_.y(), v_trim_ned_.z());
+  const Eigen::Vector3d target_vel_f = v_frame + cfg_.filter_velocity_gain * (target_vel_in - v_frame);
+  Eigen::Vector3d e_f = rf_pos_ - target_in, ed_f = rf_vel_ - target_vel_f;
   const Eigen::Vector3d target_ned = rf_pos_;
   const Eigen::Vector3d target_vel_ned = rf_vel_;
   {
@@ -191,12 +212,14 @@ Controls ProbeAutopilot::command(const StateVec& x, const Wind& wind, const Eige
       e_f += h / 6.0 * (k1e + 2 * k2e + 2 * k3e + k4e);
       ed_f += h / 6.0 * (k1v + 2 * k2v + 2 * k3v + k4v);
     }
-    rf_pos_ = target_in + target_vel_in * dt + e_f;
-    rf_vel_ = target_vel_in + ed_f;
+    rf_pos_ = target_in + target_vel_f * dt + e_f;
+    rf_vel_ = target_vel_f + ed_f;
   }
   // Target velocity relative to the trim velocity, design axes (N, E, up).
-  const Eigen::Vector3d dv(target_vel_ned.x() - v_trim_ned_.x(), target_vel_ned.y() - v_trim_ned_.y(),
+  Eigen::Vector3d dv(target_vel_ned.x() - v_trim_ned_.x(), target_vel_ned.y() - v_trim_ned_.y(),
                            -(target_vel_ned.z() - v_trim_ned_.z()));
+  dv.y() *= cfg_.ff_gain_lateral_vertical;
+  dv.z() *= cfg_.ff_gain_lateral_vertical;
   const Eigen::Matrix<double, 20, 1> ss = n_ff_ * dv;
   Vec16 e = z - z_trim_ - ss.head<16>();
   e[zX] = z[zX] - target_ned.x();

@@ -36,9 +36,10 @@
 // nonlinear model (tests/receiver/test_autopilot.cpp prints them; rise 10-90 %,
 // settling to +-5 % after the step, overshoot in % of the step):
 //   class   w [rad/s] | y: rise  overshoot settle | z: rise  overshoot settle
-//   high      2.0     |   1.58 s   3.2 %   2.19 s |   1.11 s   0.2 %   1.68 s
-//   medium    1.0     |   3.15 s   0.0 %   4.60 s |   3.09 s   0.0 %   4.65 s
+//   high      2.0     |   1.57 s   5.1 %   2.53 s |   1.11 s   0.5 %   1.68 s
+//   medium    1.0     |   3.16 s   0.0 %   4.61 s |   3.07 s   0.0 %   4.65 s
 //   low       0.5     |   6.56 s   0.0 %   9.47 s |   6.60 s   0.0 %   9.51 s
+// (Euler-rate feedback, filter fed with the x reference velocity only, see .cpp.)
 // (a y step also moves z by 0.14 / 0.05 / 0.02 m through the bank). The test bounds are
 // these figures plus small margins (class_figures()).
 #include <Eigen/Core>
@@ -81,6 +82,10 @@ struct AutopilotConfig {
   bool custom_reference_model = false;         // true: use the two values below
   double reference_bandwidth = 1.0;            // [rad/s] command filter natural frequency
   double reference_damping = 1.0;              // [-] command filter damping ratio
+  bool euler_rate_feedback = true;             // feed back Euler-angle rates (see .cpp)
+  bool air_relative_feedback = false;          // true: V, alpha, beta air-relative (air data)
+  double ff_gain_lateral_vertical = 1.0;       // [-] scale of the y, z velocity feed-forward
+  double filter_velocity_gain = 0.0;           // [-] scale of the y, z reference velocity fed into the command filter (see .cpp)
 };
 
 class ProbeAutopilot {
