@@ -6,6 +6,13 @@ target_compile_definitions(test_receiver_model PRIVATE
   AAR_F16_REFERENCE_FILE="${AAR_DATA_DIR}/f16_reference_trim.json")
 gtest_discover_tests(test_receiver_model DISCOVERY_TIMEOUT 60)
 
+# Robustness under the atmosphere service's Dryden field (DDS-free model library).
+if(TARGET aar_atmosphere_model)
+  add_executable(test_receiver_turbulence test_turbulence.cpp)
+  target_link_libraries(test_receiver_turbulence PRIVATE aar_receiver_model aar_atmosphere_model GTest::gtest_main)
+  gtest_discover_tests(test_receiver_turbulence DISCOVERY_TIMEOUT 60)
+endif()
+
 # Offline replay of a recorded receiver run (receivers[].record_csv): a study tool.
 add_executable(aar_receiver_replay replay.cpp)
 target_link_libraries(aar_receiver_replay PRIVATE aar_receiver_model)
