@@ -28,3 +28,11 @@ if(TARGET aar_atmosphere AND TARGET aar_tanker AND TARGET aar_receiver_exe AND T
   gtest_discover_tests(test_recorder_federation DISCOVERY_TIMEOUT 60
     PROPERTIES FIXTURES_REQUIRED recorder_js TIMEOUT 180 LABELS recorder)
 endif()
+
+# deploy/aar replay through the launcher (Debian's python3 + python3-yaml).
+if(TARGET aar_scenario AND TARGET test_recorder_federation)
+  add_test(NAME RecorderLauncher.ReplayReproducesTheGuidanceOutputsBitForBit
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/launcher_replay.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+  set_tests_properties(RecorderLauncher.ReplayReproducesTheGuidanceOutputsBitForBit PROPERTIES TIMEOUT 180
+    LABELS recorder)
+endif()
