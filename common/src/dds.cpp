@@ -1,12 +1,17 @@
 #include "aar/dds.h"
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/log/Log.hpp>
+#include <spdlog/spdlog.h>
 
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <mutex>
+#include <sstream>
 #include <set>
+
+#include "aar/scenario.h"
 
 namespace aar {
 
@@ -39,9 +44,153 @@ void load_profiles_once(const std::string& path) {
   }
   g_loaded_profiles.insert(path);
 }
+// Fast DDS reports security failures (a remote participant that failed the handshake,
+// a refused permission, a bad local file) only through its own log. With security on,
+// its entries go to the participant's spdlog logger instead of stdout, so refusals
+// appear in <run_dir>/<name>.log as "DDS security: ...".
+class SpdlogConsumer : public eprosima::fastdds::dds::LogConsumer {
+ public:
+  explicit SpdlogConsumer(std::shared_ptr<spdlog::logger> log) : log_(std::move(log)) {}
+  void Consume(const eprosima::fastdds::dds::Log::Entry& e) override {
+    using K = eprosima::fastdds::dds::Log::Kind;
+    const std::string cat = e.context.category ? e.context.category : "";
+    const bool sec = cat.find("SECURITY") != std::string::npos;
+    // Errors as errors (a plain participant prints them too), security warnings as
+    // warnings, everything else (hidden in plain runs: verbosity Error) as debug. The
+    // normal "No key material yet" of a handshake in progress is dropped.
+    if (sec && e.message.find("No key material yet") != std::string::npos) return;
+    auto level = spdlog::level::debug;
+    if (e.kind == K::Error) {
+      level = spdlog::level::err;
+    } else if (e.kind == K::Warning && sec) {
+      level = spdlog::level::warn;
+    }
+    log_->log(level, "DDS{} [{}]: {}", sec ? " security" : "", cat, e.message);
+  }
+
+ private:
+  std::shared_ptr<spdlog::logger> log_;
+};
+
+void route_fastdds_log_once(const std::shared_ptr<spdlog::logger>& log) {
+  static std::once_flag once;
+  if (!log) return;
+  std::call_once(once, [&] {
+    using eprosima::fastdds::dds::Log;
+    Log::ClearConsumers();
+    Log::RegisterConsumer(std::make_unique<SpdlogConsumer>(log));
+    Log::SetVerbosity(Log::Kind::Warning);
+  });
+}
+
+// What a secure participant learns about the others: a participant that offers no DDS
+// Security identity or no permissions is ignored by Fast DDS without a word, and a
+// failed handshake only reaches Fast DDS's log; both are logged here, with the remote
+// participant's name as it announced itself (unauthenticated, so only a hint).
+class SecurityListener : public dds::DomainParticipantListener {
+ public:
+  explicit SecurityListener(std::shared_ptr<spdlog::logger> log) : log_(std::move(log)) {}
+
+  void on_participant_discovery(dds::DomainParticipant*, eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+    using S = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
+    if (!log_ || info.status != S::DISCOVERED_PARTICIPANT) return;
+    const std::string g = prefix(info.info.m_guid.guidPrefix);
+    const std::string n = info.info.m_participantName.to_string();
+    {
+      std::lock_guard<std::mutex> lock(m_);
+      names_[g] = n;
+    }
+    if (info.info.identity_token_.class_id().empty()) {
+      log_->warn("DDS security: REFUSED remote participant '{}' ({}): it offers no DDS Security identity "
+                 "(plain DDS); it can neither read nor write this run's topics", n, g);
+    } else if (info.info.permissions_token_.class_id().empty()) {
+      log_->warn("DDS security: REFUSED remote participant '{}' ({}): it has no access-control permissions "
+                 "(the governance requires them to join)", n, g);
+    } else {
+      log_->debug("DDS security: discovered remote participant '{}' ({})", n, g);
+    }
+  }
+
+  void onParticipantAuthentication(dds::DomainParticipant*,
+                                   eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override {
+    if (!log_) return;
+    const std::string g = prefix(info.guid.guidPrefix);
+    std::string n;
+    {
+      std::lock_guard<std::mutex> lock(m_);
+      auto it = names_.find(g);
+      if (it != names_.end()) n = it->second;
+    }
+    if (info.status == eprosima::fastrtps::rtps::ParticipantAuthenticationInfo::AUTHORIZED_PARTICIPANT) {
+      log_->debug("DDS security: remote participant '{}' ({}) authenticated", n, g);
+    } else {
+      // A refused participant retries every second or so: warn once per participant.
+      bool first = false;
+      {
+        std::lock_guard<std::mutex> lock(m_);
+        first = refused_.insert(g).second;
+      }
+      log_->log(first ? spdlog::level::warn : spdlog::level::debug,"DDS security: REFUSED remote participant '{}' ({}): it failed authentication (identity not "
+                 "from this run's CA, expired or revoked) or its permissions are invalid (tampered with, not "
+                 "signed by this run's CA)", n, g);
+    }
+  }
+
+ private:
+  static std::string prefix(const eprosima::fastrtps::rtps::GuidPrefix_t& p) {
+    std::ostringstream o;
+    o << p;
+    return o.str();
+  }
+  std::shared_ptr<spdlog::logger> log_;
+  std::mutex m_;
+  std::map<std::string, std::string> names_;
+  std::set<std::string> refused_;
+};
+
+std::string file_uri(const std::string& path) {
+  return "file://" + std::filesystem::absolute(path).string();
+}
+
 }  // namespace
 
-Participant::Participant(int domain, const std::string& qos_profile, const std::string& name) {
+Security Security::from_dir(const std::string& dir, const std::string& name) {
+  namespace fs = std::filesystem;
+  const fs::path d(dir);
+  const fs::path p = d / "participants" / name;
+  Security s;
+  s.enabled = true;
+  s.identity_ca = (d / "ca.pem").string();
+  s.permissions_ca = s.identity_ca;
+  s.governance = (d / "governance.p7s").string();
+  s.certificate = (p / "cert.pem").string();
+  s.private_key = (p / "key.pem").string();
+  s.permissions = (p / "permissions.p7s").string();
+  if (fs::exists(d / "crl.pem")) s.crl = (d / "crl.pem").string();
+  for (const auto* f : {&s.identity_ca, &s.governance, &s.certificate, &s.private_key, &s.permissions}) {
+    if (!fs::exists(*f)) {
+      throw DdsError("security material missing: " + *f + " (participant '" + name + "'); make it with " +
+                     "`deploy/aar certs " + dir + " --scenario SCENARIO` for this scenario's roster");
+    }
+  }
+  return s;
+}
+
+Security security_for(const Scenario& sc, const std::string& name, std::shared_ptr<spdlog::logger> log) {
+  if (!sc.has("security.enabled") || !sc.get<bool>("security.enabled")) return Security();
+  const std::string dir = sc.get<std::string>("security.dir");
+  if (dir.empty()) {
+    throw DdsError(sc.origin() + ": security.enabled is true but security.dir is empty; make the material with "
+                   "`deploy/aar certs DIR --scenario " + sc.origin() + "` and set security.dir: DIR");
+  }
+  Security s = Security::from_dir(dir, name);
+  s.log = std::move(log);
+  return s;
+}
+
+Participant::Participant(int domain, const std::string& qos_profile, const std::string& name,
+                         const Security& security)
+    : secure_(security.enabled), name_(name) {
   const std::string path = qos_profile_path(qos_profile);
   load_profiles_once(path);
   auto* f = dds::DomainParticipantFactory::get_instance();
@@ -50,8 +199,37 @@ Participant::Participant(int domain, const std::string& qos_profile, const std::
     throw DdsError("profile '" + std::string(qos::participant) + "' missing in " + path);
   }
   pq.name(name);
-  participant_ = f->create_participant(domain, pq);
+  if (security.enabled) {
+    // Property names: Fast DDS 2.x docs, "Security" (DDS:Auth:PKI-DH, DDS:Access:Permissions,
+    // DDS:Crypto:AES-GCM-GMAC); values are file:// URIs.
+    route_fastdds_log_once(security.log);
+    auto& props = pq.properties().properties();
+    props.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
+    props.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_ca", file_uri(security.identity_ca));
+    props.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_certificate", file_uri(security.certificate));
+    props.emplace_back("dds.sec.auth.builtin.PKI-DH.private_key", file_uri(security.private_key));
+    if (!security.crl.empty()) props.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_crl", file_uri(security.crl));
+    if (security.access_control) {
+      props.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
+      props.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions_ca", file_uri(security.permissions_ca));
+      props.emplace_back("dds.sec.access.builtin.Access-Permissions.governance", file_uri(security.governance));
+      props.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions", file_uri(security.permissions));
+    }
+    props.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+    listener_ = std::make_unique<SecurityListener>(security.log);
+  }
+  participant_ = f->create_participant(domain, pq, listener_.get(), dds::StatusMask::none());
   if (!participant_) {
+    if (security.enabled) {
+      const std::string msg = "cannot create a secure DDS participant '" + name + "' on domain " +
+                              std::to_string(domain) + ": Fast DDS refused its security material (" +
+                              security.certificate + ", " + security.permissions +
+                              "): expired, revoked, not signed by " + security.identity_ca +
+                              ", or tampered with; remake it with `deploy/aar certs`";
+      eprosima::fastdds::dds::Log::Flush();  // Fast DDS's reason first (certificate has expired, ...)
+      if (security.log) security.log->error("{}", msg);
+      throw DdsError(msg);
+    }
     throw DdsError("cannot create a DDS participant on domain " + std::to_string(domain) +
                    " with " + path);
   }
@@ -82,19 +260,30 @@ dds::Topic* Participant::topic_impl(const std::string& name,
   }
   types_.push_back(type);
   auto* t = participant_->create_topic(name, type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
-  if (!t) throw DdsError("cannot create topic " + name);
+  if (!t) {
+    throw DdsError("cannot create topic " + name +
+                   (secure_ ? " (DDS security: the permissions of '" + name_ + "' may not allow it)" : std::string()));
+  }
   topics_[name] = t;
   return t;
 }
 
 dds::DataWriter* Participant::create_writer(dds::Topic* t, const char* profile) {
   auto* w = publisher_->create_datawriter_with_profile(t, profile);
+  if (!w && secure_) {
+    throw DdsError("DDS security refused a writer for " + t->get_name() + ": the permissions of '" + name_ +
+                   "' do not allow publishing it");
+  }
   if (!w) throw DdsError("cannot create a writer for " + t->get_name() + " with profile " + profile);
   return w;
 }
 
 dds::DataReader* Participant::create_reader(dds::Topic* t, const char* profile) {
   auto* r = subscriber_->create_datareader_with_profile(t, profile);
+  if (!r && secure_) {
+    throw DdsError("DDS security refused a reader for " + t->get_name() + ": the permissions of '" + name_ +
+                   "' do not allow subscribing to it");
+  }
   if (!r) throw DdsError("cannot create a reader for " + t->get_name() + " with profile " + profile);
   return r;
 }

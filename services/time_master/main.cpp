@@ -23,7 +23,8 @@ int main(int argc, char** argv) {
       return aar::exit_code::bad_input;
     }
     auto log = aar::make_logger(self->name, args.run_dir, args.quiet);
-    aar::Participant dds(sc.domain(), sc.get<std::string>("run.qos_profile"), self->name);
+    aar::Participant dds(sc.domain(), sc.get<std::string>("run.qos_profile"), self->name,
+                         aar::security_for(sc, self->name, log));
     aar::TimeMaster master(sc, *self, log, dds, args.debug);
     int code = master.run();
     log->flush();

@@ -5,6 +5,7 @@
 #include <fastdds/dds/core/condition/StatusCondition.hpp>
 #include <fastdds/dds/core/condition/WaitSet.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
@@ -21,7 +22,13 @@
 
 #include "aar/topics.h"
 
+namespace spdlog {
+class logger;
+}
+
 namespace aar {
+
+class Scenario;
 
 namespace dds = eprosima::fastdds::dds;
 
@@ -46,10 +53,40 @@ constexpr const char* done_reader = "aar_done_reader";
 /// ends in ".xml" is taken as a path.
 std::string qos_profile_path(const std::string& name);
 
+/// DDS Security (OMG DDS-SECURITY 1.1 builtin plugins of Fast DDS 2.9: PKI-DH,
+/// Access-Permissions, AES-GCM-GMAC) for one participant. Material from
+/// `deploy/aar certs DIR` (deploy/security/README.md): DIR/ca.pem (identity and
+/// permissions CA), DIR/crl.pem, DIR/governance.p7s and DIR/participants/<name>/
+/// {cert.pem, key.pem, permissions.p7s}. Disabled (default): plain DDS.
+struct Security {
+  bool enabled = false;
+  std::string identity_ca;     // PEM: CA that signed every identity of the run
+  std::string certificate;     // PEM: this participant's identity (subject CN=<name>)
+  std::string private_key;     // PEM: its key (unencrypted)
+  std::string crl;             // PEM CRL of the identity CA; empty: none
+  std::string permissions_ca;  // PEM: CA that signed governance and permissions
+  std::string governance;      // S/MIME-signed governance document
+  std::string permissions;     // S/MIME-signed permissions of this participant
+  bool access_control = true;  // false: authentication + crypto only (refusal tests)
+  std::shared_ptr<spdlog::logger> log;  // security events go here (may be null)
+
+  /// The files of participant `name` in the run's material folder `dir`. Throws
+  /// DdsError naming a missing file and how to make it.
+  static Security from_dir(const std::string& dir, const std::string& name);
+};
+
+/// Security of participant `name` as the scenario asks (security.enabled, security.dir;
+/// a relative dir is taken from the working directory). Disabled when security.enabled
+/// is false. Throws DdsError for enabled security without usable material.
+Security security_for(const Scenario& sc, const std::string& name, std::shared_ptr<spdlog::logger> log = nullptr);
+
 class Participant {
  public:
-  /// Loads the profile file (once per process) and creates a participant on `domain`.
-  Participant(int domain, const std::string& qos_profile, const std::string& name);
+  /// Loads the profile file (once per process) and creates a participant on `domain`;
+  /// with `security.enabled`, a secure one (authentication, access control, encryption):
+  /// creation fails (DdsError) when the material is invalid, expired or tampered with.
+  Participant(int domain, const std::string& qos_profile, const std::string& name,
+              const Security& security = Security());
   ~Participant();
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;
@@ -76,6 +113,9 @@ class Participant {
   dds::DataWriter* create_writer(dds::Topic* t, const char* profile);
   dds::DataReader* create_reader(dds::Topic* t, const char* profile);
   dds::DomainParticipant* participant_ = nullptr;
+  std::unique_ptr<dds::DomainParticipantListener> listener_;
+  bool secure_ = false;
+  std::string name_;
   dds::Publisher* publisher_ = nullptr;
   dds::Subscriber* subscriber_ = nullptr;
   std::map<std::string, dds::Topic*> topics_;
