@@ -8,6 +8,7 @@ import argparse
 import datetime
 import json
 import os
+import signal
 import sys
 from pathlib import Path
 
@@ -136,7 +137,13 @@ def run_one(build, scenario, out_dir=None, domain=None, quiet=False, plots=True,
     return 0, run_dir, summary
 
 
+def _terminate(signum, frame):
+    # SIGTERM like Ctrl-C: stop the processes, the discovery server, remove namespaces.
+    raise KeyboardInterrupt
+
+
 def main():
+    signal.signal(signal.SIGTERM, _terminate)
     ap = argparse.ArgumentParser(prog="deploy/aar")
     ap.add_argument("--build", default=str(ROOT / "build"))
     sub = ap.add_subparsers(dest="cmd", required=True)

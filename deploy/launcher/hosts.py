@@ -213,6 +213,13 @@ class Netns:
 
     def close(self):
         for ns in reversed(getattr(self, "_made", [])):
+            # Anything still running in a namespace this run created was started by it.
+            pids = subprocess.run(["ip", "netns", "pids", ns], capture_output=True, text=True).stdout.split()
+            for pid in pids:
+                try:
+                    os.kill(int(pid), signal.SIGKILL)
+                except (ProcessLookupError, ValueError):
+                    pass
             subprocess.run(["ip", "netns", "del", ns], capture_output=True)
         self._made = []
 

@@ -38,9 +38,10 @@ int sh(const std::string& cmd) { return std::system((cmd + " >/dev/null 2>&1").c
 
 // multi-3.yaml with a few changes: domain, recorder, and receivers left out by id.
 std::string variant(const TempDir& dir, const std::string& name, int domain, bool recorder,
-                    const std::set<int>& drop_receivers = {}) {
+                    const std::set<int>& drop_receivers = {}, double duration_s = 0) {
   YAML::Node s = YAML::LoadFile(kScenario);
   s["run"]["domain"] = domain;
+  if (duration_s > 0) s["run"]["duration_s"] = duration_s;
   s["run"]["recorder"] = recorder;
   YAML::Node kept(YAML::NodeType::Sequence);
   for (const auto& r : s["receivers"])
@@ -66,10 +67,22 @@ aar::test::Process start_launcher(const std::vector<std::string>& args, const fs
   return aar::test::spawn(argv, run.string() + ".launcher.out");
 }
 
+// Exit code of the launcher; after timeout_s it gets SIGTERM (it then stops its
+// processes and removes its namespaces) and the test fails.
+int wait_launcher(aar::test::Process& p, double timeout_s) {
+  for (int i = 0; i < timeout_s * 20 && p.running(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  if (p.running()) {
+    p.kill(SIGTERM);
+    p.wait(30);
+    ADD_FAILURE() << "the launcher did not finish within " << timeout_s << " s";
+  }
+  return p.wait(1);
+}
+
 Launch launch(const std::vector<std::string>& args, const fs::path& run, double timeout_s = 240) {
   auto p = start_launcher(args, run);
   Launch l;
-  l.code = p.wait(timeout_s);
+  l.code = wait_launcher(p, timeout_s);
   l.out = p.output();
   l.run = run;
   return l;
@@ -153,12 +166,13 @@ TEST(MultiReceiver, EveryReceiverCompletesItsAttemptsWithResultsAndPlotsPerRecei
 // drogue 1's samples are the same to the bit.
 TEST(MultiReceiver, BowWaveOfReceiver2MovesDrogue2AndNotDrogue1) {
   TempDir dir("multi-bow");
-  const auto with = launch({variant(dir, "with", 221, true)}, dir.path() / "with");
+  // 12 s: the first approach of every receiver (contact near t = 8 s).
+  const auto with = launch({variant(dir, "with", 221, true, {}, 12), "--no-plots"}, dir.path() / "with");
   ASSERT_EQ(with.code, 0) << with.out;
-  const auto without = launch({variant(dir, "without", 222, true, {2})}, dir.path() / "without");
+  const auto without = launch({variant(dir, "without", 222, true, {2}, 12), "--no-plots"}, dir.path() / "without");
   ASSERT_EQ(without.code, 0) << without.out;
   auto a = drogues_of(with.run), b = drogues_of(without.run);
-  const uint32_t steps = 3000;  // 30 s of 0.01 s
+  const uint32_t steps = 600;  // 12 s of 0.02 s (multi-3.yaml)
   for (int d : {1, 2, 3}) {
     ASSERT_EQ(a[d].size(), steps + 1) << "drogue " << d;
     ASSERT_EQ(b[d].size(), steps + 1) << "drogue " << d;
@@ -224,7 +238,7 @@ TEST(Distributed, ThreeHostsWithDiscoveryServerMatchOneHostBitForBit) {
     EXPECT_TRUE(a == b) << f << " differs between one host and three";
   }
   const auto r1 = recorded(one.run), r3 = recorded(three.run);
-  EXPECT_GT(r1.size(), 30000u);
+  EXPECT_GT(r1.size(), 20000u);  // 19 samples a step, 1501 stamps
   EXPECT_EQ(r1.size(), r3.size());
   EXPECT_TRUE(r1 == r3) << "recorded samples differ between one host and three";
 }
@@ -253,12 +267,12 @@ TEST(Distributed, KillingTheHostOfAReceiversGuidanceAbortsTheRunNamingIt) {
   }
   ASSERT_TRUE(stepping) << p.output();
   const std::string pids = dir.str() + "/pids";
-  sh("ip netns pids aar" + tag + "-h3 > " + pids);
+  std::system(("ip netns pids aar" + tag + "-h3 > " + pids).c_str());
   std::istringstream in(read_file(pids));
   int killed = 0;
   for (int pid; in >> pid; ++killed) ::kill(pid, SIGKILL);
   EXPECT_EQ(killed, 6) << "receiver, sensor, guidance of receivers 2 and 3";
-  const int code = p.wait(60);
+  const int code = wait_launcher(p, 60);
   const std::string out = p.output();
   EXPECT_NE(code, 0) << out;
   EXPECT_NE(out.find("FAILED"), std::string::npos) << out;
