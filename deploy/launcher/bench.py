@@ -7,11 +7,16 @@ For 1, 3 and 5 participant processes it measures, one after the other on this ma
             (Join/INIT/Tick/StepDone, stamps, liveliness, deadlines, re-grants)
 and prints median microseconds per step, steps per second and the ratio lockstep /
 dds-bare. Figures vary by about +-25 % with the machine's load: compare within a run.
+
+`deploy/aar bench lockstep --secure`: the same lockstep plain and with DDS Security
+(material from deploy/security/make_certs.py), and the per-step overhead of security.
 """
 import os
 import re
 import subprocess
+import sys
 import tempfile
+import time
 from pathlib import Path
 
 
@@ -24,7 +29,55 @@ def _result(text, what):
     return (float(m.group(1)), float(m.group(2))) if m else (float("nan"), float("nan"))
 
 
-def lockstep(build, steps):
+def _lockstep_once(build, n, steps, domain, security_dir=None, scen_dir=None):
+    """Median and p99 step time of one aarsim lockstep run with n idle test participants."""
+    scen = Path(scen_dir) / f"bench-{n}-{'secure' if security_dir else 'plain'}.yaml"
+    parts = "".join(f"  - {{name: w{i + 1}, role: test, test: {{mode: idle}}}}\n" for i in range(n))
+    sec = f"security: {{enabled: true, dir: {security_dir}}}\n" if security_dir else ""
+    scen.write_text(f"name: bench\nrun: {{dt_s: 0.01, duration_s: {steps / 100.0}, domain: {domain}, "
+                    f"progress_interval_s: 1000}}\n{sec}participants:\n{parts}")
+    ps = []
+    for i in range(n):
+        ps.append(subprocess.Popen([_bin(build, "aar-test-participant"), "--scenario", str(scen), "--name",
+                                    f"w{i + 1}", "--quiet"]))
+        # Fast DDS 2.9: a secure handshake sometimes never completes when participants
+        # start in the same instant (deploy/security/README.md); start them apart.
+        time.sleep(0.3 if security_dir else 0.0)
+    m = subprocess.run([_bin(build, "aar-time-master"), "--scenario", str(scen)], capture_output=True,
+                       text=True, timeout=600)
+    for p in ps:
+        p.wait(timeout=30)
+    mm = re.search(r"step times: median ([0-9.]+) us, p99 ([0-9.]+) us", m.stdout + m.stderr)
+    return (float(mm.group(1)), float(mm.group(2))) if mm else (float("nan"), float("nan"))
+
+
+def lockstep_secure(build, steps):
+    """Secure vs plain aarsim lockstep with the same idle participants (per-step cost of
+    DDS Security: authenticated, access-controlled, AES-GCM encrypted Tick/StepDone)."""
+    rows = []
+    with tempfile.TemporaryDirectory() as d:
+        for k, n in enumerate((1, 3, 5)):
+            material = Path(d) / f"certs-{n}"
+            plain = _lockstep_once(build, n, steps, 226 + 2 * k, None, d)
+            r = subprocess.run([sys.executable, str(Path(__file__).resolve().parents[1] / "security" / "make_certs.py"),
+                                str(material), "--scenario", str(Path(d) / f"bench-{n}-plain.yaml"), "--build",
+                                str(build)], capture_output=True, text=True)
+            if r.returncode != 0:
+                print(r.stderr, file=sys.stderr)
+                return 1
+            secure = _lockstep_once(build, n, steps, 227 + 2 * k, str(material), d)
+            rows.append((n, plain, secure))
+    print(f"lockstep with DDS Security, {steps} steps each, median (p99) microseconds per step")
+    print(f"{'workers':>7} | {'plain lockstep':>16} | {'secure lockstep':>16} | {'overhead/step':>13} | secure/plain")
+    for n, p, s in rows:
+        print(f"{n:>7} | {p[0]:7.1f} ({p[1]:6.1f}) | {s[0]:7.1f} ({s[1]:6.1f}) | {s[0] - p[0]:10.1f} us | "
+              f"{s[0] / p[0]:.2f}")
+    return 0
+
+
+def lockstep(build, steps, secure=False):
+    if secure:
+        return lockstep_secure(build, steps)
     rows = []
     domain = 200
     for n in (1, 3, 5):
@@ -110,3 +163,15 @@ def scale(build, duration_s, run_one, counts=(1, 2, 4, 8)):
         print(f"{n:>9} | {procs:>9} | {wall:14.3f} | {cpu:13.3f} | {tank:10.3f} | {sps:8.0f} | "
               f"{'ok' if code == 0 else f'exit {code}'}")
     return 0 if all(r[1] == 0 for r in rows) else 1
+
+
+if __name__ == "__main__":
+    # `deploy/aar bench lockstep --secure` comes here directly (bench.py --build B lockstep --secure).
+    import argparse
+    ap = argparse.ArgumentParser(prog="aar bench")
+    ap.add_argument("--build", required=True)
+    ap.add_argument("what", choices=["lockstep"])
+    ap.add_argument("--steps", type=int, default=3000)
+    ap.add_argument("--secure", action="store_true", help="secure vs plain lockstep (DDS Security overhead)")
+    a = ap.parse_args()
+    sys.exit(lockstep(a.build, a.steps, a.secure))
