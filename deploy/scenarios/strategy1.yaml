@@ -1,10 +1,10 @@
-# ILC Strategy 1 (Eqs. 7-8, pure feed-forward aim), F-16 low maneuverability, light turbulence
+# ILC Strategy 1 (Eqs. 7-8, pure feed-forward aim), F-16 low maneuverability, small turbulence
 name: strategy1
-description: "ILC Strategy 1 (Eqs. 7-8, pure feed-forward aim), F-16 low maneuverability, light turbulence"
+description: "ILC Strategy 1 (Eqs. 7-8, pure feed-forward aim), F-16 low maneuverability, small turbulence"
 seed: 1
 run: {dt_s: 0.01, duration_s: 260}
 atmosphere:
-  turbulence: {level: light}
+  turbulence: {level: small}
   wake: {enabled: true}
 tanker: {speed_mps: 120, altitude_m: 3000, bow_wave: true, drogues: [{id: 1}]}
 receivers:

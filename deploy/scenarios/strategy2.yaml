@@ -1,10 +1,10 @@
-# ILC Strategy 2 (Eqs. 13-14, drogue tracking + learned offset), F-16 high maneuverability, light turbulence
+# ILC Strategy 2 (Eqs. 13-14, drogue tracking + learned offset), F-16 high maneuverability, small turbulence
 name: strategy2
-description: "ILC Strategy 2 (Eqs. 13-14, drogue tracking + learned offset), F-16 high maneuverability, light turbulence"
+description: "ILC Strategy 2 (Eqs. 13-14, drogue tracking + learned offset), F-16 high maneuverability, small turbulence"
 seed: 1
 run: {dt_s: 0.01, duration_s: 260}
 atmosphere:
-  turbulence: {level: light}
+  turbulence: {level: small}
   wake: {enabled: true}
 tanker: {speed_mps: 120, altitude_m: 3000, bow_wave: true, drogues: [{id: 1}]}
 receivers:
