@@ -137,7 +137,10 @@ def scale_scenario(n, duration_s, domain):
 
 
 def scale(build, duration_s, run_one, counts=(1, 2, 4, 8)):
-    """`deploy/aar bench scale`: wall time per simulated second for 1, 2, 4, 8 receivers."""
+    """`deploy/aar bench scale`: wall time per simulated second for 1, 2, 4, 8 receivers.
+
+    One federation per count (3 + 3n processes), run one after the other, each on its
+    own DDS domain (226-229); the CPU columns say where the time goes."""
     import json
     rows = []
     with tempfile.TemporaryDirectory() as d:
@@ -152,16 +155,20 @@ def scale(build, duration_s, run_one, counts=(1, 2, 4, 8)):
             except (OSError, TypeError, ValueError):
                 pass
             sim = run.get("sim_time_s") or float("nan")
-            procs = len(cpu)
+            procs = 3 + 3 * n  # master, atmosphere, tanker, n x (receiver, sensor, guidance)
+            chain = sum(v for k, v in cpu.items() if k.split("-")[0] in ("receiver", "sensor", "guidance")) / n
             rows.append((n, code, procs, run.get("wall_s", float("nan")) / sim, sum(cpu.values()) / sim,
-                         cpu.get("tanker", float("nan")) / sim, run.get("steps_per_s", float("nan"))))
+                         cpu.get("tanker", float("nan")) / sim, cpu.get("atmosphere", float("nan")) / sim,
+                         chain / sim, run.get("steps_per_s", float("nan"))))
     print(f"scale: n reduced receivers (n hoses on one tanker), {duration_s} s simulated, dt 0.01 s, one run each, "
           f"{os.cpu_count()} cores")
-    print(f"{'receivers':>9} | {'processes':>9} | {'wall s / sim s':>14} | {'CPU s / sim s':>13} | "
-          f"{'tanker CPU':>10} | {'steps/s':>8} | result")
-    for n, code, procs, wall, cpu, tank, sps in rows:
-        print(f"{n:>9} | {procs:>9} | {wall:14.3f} | {cpu:13.3f} | {tank:10.3f} | {sps:8.0f} | "
-              f"{'ok' if code == 0 else f'exit {code}'}")
+    print("CPU columns: CPU seconds per simulated second (master not counted); chain: one receiver's "
+          "receiver + sensor + guidance")
+    print(f"{'receivers':>9} | {'processes':>9} | {'wall s / sim s':>14} | {'CPU total':>9} | "
+          f"{'tanker':>6} | {'atmosphere':>10} | {'chain':>6} | {'steps/s':>7} | result")
+    for n, code, procs, wall, cpu, tank, atmo, chain, sps in rows:
+        print(f"{n:>9} | {procs:>9} | {wall:14.3f} | {cpu:9.3f} | {tank:6.3f} | {atmo:10.3f} | {chain:6.3f} | "
+              f"{sps:7.0f} | {'ok' if code == 0 else f'exit {code}'}")
     return 0 if all(r[1] == 0 for r in rows) else 1
 
 
