@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <mutex>
 #include <sstream>
+#include <thread>
 #include <set>
 
 #include "aar/scenario.h"
@@ -185,6 +186,8 @@ Security security_for(const Scenario& sc, const std::string& name, std::shared_p
   }
   Security s = Security::from_dir(dir, name);
   s.log = std::move(log);
+  for (const auto& e : sc.roster())
+    if (e.name == name) s.start_delay_s = 0.25 * e.index;
   return s;
 }
 
@@ -203,6 +206,9 @@ Participant::Participant(int domain, const std::string& qos_profile, const std::
     // Property names: Fast DDS 2.x docs, "Security" (DDS:Auth:PKI-DH, DDS:Access:Permissions,
     // DDS:Crypto:AES-GCM-GMAC); values are file:// URIs.
     route_fastdds_log_once(security.log);
+    if (security.start_delay_s > 0) {
+      std::this_thread::sleep_for(std::chrono::duration<double>(security.start_delay_s));
+    }
     auto& props = pq.properties().properties();
     props.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
     props.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_ca", file_uri(security.identity_ca));

@@ -8,10 +8,9 @@
 // the trace of every participant is computed here in closed form.
 //
 // Each test has its own DDS domain (210-219) and its own material (ctest runs tests in
-// parallel). The participants start 0.3 s apart: with all of them starting in the same
-// instant, about one secure run in ten here had one pair of participants whose PKI-DH
-// handshake never completed (Fast DDS 2.9.1), so the run stopped at the join timeout or
-// the first step deadline (never with wrong results); see the README.
+// parallel). All processes of a run start in the same instant, as the launcher starts
+// them; a secure participant itself waits 0.25 s x its roster index before creating its
+// DDS participant (aar::security_for: a Fast DDS 2.9.1 handshake race, see the README).
 #include <gtest/gtest.h>
 #include <signal.h>
 
@@ -90,7 +89,6 @@ RunResult run_federation(const std::string& scen, const fs::path& run_dir) {
     ps.push_back(spawn({bin("aar-test-participant"), "--scenario", scen, "--name", n, "--run-dir", run_dir.string(),
                         "--quiet"},
                        (run_dir / (n + ".out")).string()));
-    std::this_thread::sleep_for(std::chrono::milliseconds(300));
   }
   Process m = spawn({bin("aar-time-master"), "--scenario", scen, "--run-dir", run_dir.string()},
                     (run_dir / "time-master.out").string());

@@ -68,6 +68,7 @@ struct Security {
   std::string governance;      // S/MIME-signed governance document
   std::string permissions;     // S/MIME-signed permissions of this participant
   bool access_control = true;  // false: authentication + crypto only (refusal tests)
+  double start_delay_s = 0.0;  // wait before creating the participant (see security_for)
   std::shared_ptr<spdlog::logger> log;  // security events go here (may be null)
 
   /// The files of participant `name` in the run's material folder `dir`. Throws
@@ -78,6 +79,9 @@ struct Security {
 /// Security of participant `name` as the scenario asks (security.enabled, security.dir;
 /// a relative dir is taken from the working directory). Disabled when security.enabled
 /// is false. Throws DdsError for enabled security without usable material.
+/// Participants of one run are created 0.25 s apart (start_delay_s = 0.25 * roster
+/// index): with Fast DDS 2.9.1, secure participants created in the same instant left
+/// one pair unauthenticated forever in about 1 run of 10 here (never with 0.3 s apart).
 Security security_for(const Scenario& sc, const std::string& name, std::shared_ptr<spdlog::logger> log = nullptr);
 
 class Participant {
