@@ -17,3 +17,15 @@ endif()
 add_executable(aar_receiver_replay replay.cpp)
 target_link_libraries(aar_receiver_replay PRIVATE aar_receiver_model)
 set_target_properties(aar_receiver_replay PROPERTIES OUTPUT_NAME aar-receiver-replay)
+
+# Federation test: the real atmosphere and tanker, a scripted guidance.
+add_executable(aar_receiver_cmd_feeder cmd_feeder.cpp)
+set_target_properties(aar_receiver_cmd_feeder PROPERTIES OUTPUT_NAME aar-receiver-cmd-feeder)
+target_link_libraries(aar_receiver_cmd_feeder PRIVATE aar_common)
+add_executable(aar_receiver_federation_tests test_federation.cpp)
+target_link_libraries(aar_receiver_federation_tests PRIVATE GTest::gtest_main)
+target_include_directories(aar_receiver_federation_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests/foundation)
+target_compile_definitions(aar_receiver_federation_tests PRIVATE AAR_TEST_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+add_dependencies(aar_receiver_federation_tests aar_receiver_cmd_feeder aar_receiver_exe aar_atmosphere aar_tanker
+  aar_time_master)
+gtest_discover_tests(aar_receiver_federation_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
