@@ -27,7 +27,7 @@ def stamp():
 
 
 def run_one(build, scenario, out_dir=None, domain=None, quiet=False, plots=True, debug=False,
-            host=None, deployment=None, all_hosts=None, netns_tag=None, in_process=False):
+            host=None, deployment=None, all_hosts=None, netns_tag=None, in_process=False, netns_topology=None):
     """Runs one federation; returns (exit code, run dir, summary or None).
 
     Distributed runs (hosts.py): `deployment` a deployment file replacing the scenario's
@@ -64,10 +64,10 @@ def run_one(build, scenario, out_dir=None, domain=None, quiet=False, plots=True,
     env, wrap, ns, server = None, None, None, None
     try:
         if all_hosts == "netns":
-            ns = hosts.Netns(dep, netns_tag)
+            ns = hosts.Netns(dep, netns_tag, None if netns_topology in (None, "auto") else netns_topology == "routed")
             wrap = lambda e: ns.prefix(e["host"])  # noqa: E731
             if not quiet:
-                print("aar run: network namespaces " + ", ".join(f"{h}={n} ({dep.address(h)})"
+                print(f"aar run: {'routed (unicast only)' if ns.routed else 'bridged'} network namespaces " + ", ".join(f"{h}={n} ({dep.address(h)})"
                                                                  for h, n in ns.ns.items()), file=sys.stderr)
         if dep.server is not None:
             srv = dep.server
@@ -164,6 +164,9 @@ def main():
     r.add_argument("--all-hosts-ssh", action="store_true",
                    help="start every host's part on that host over ssh (deploy/aar run ... --host NAME)")
     r.add_argument("--netns-tag", help="name tag of the namespaces of --all-hosts-netns (default: pid)")
+    r.add_argument("--netns-topology", choices=["auto", "routed", "bridged"], default="auto",
+                   help="--all-hosts-netns network: routed (unicast only, no multicast between hosts) or bridged "
+                        "(one LAN); auto: routed when the deployment names a discovery server")
     c = sub.add_parser("campaign", help="Monte Carlo campaign")
     c.add_argument("campaign", nargs="?", default=str(ROOT / "deploy" / "campaigns" / "table2.yaml"))
     c.add_argument("--out")
@@ -197,7 +200,7 @@ def main():
         code, run_dir, summary = run_one(a.build, a.scenario, a.out, a.domain, a.quiet, not a.no_plots, a.debug,
                                          host=a.host, deployment=a.deployment,
                                          all_hosts="netns" if a.all_hosts_netns else None, netns_tag=a.netns_tag,
-                                         in_process=a.in_process)
+                                         in_process=a.in_process, netns_topology=a.netns_topology)
         sys.exit(code)
     if a.cmd == "check":
         try:

@@ -161,26 +161,37 @@ def _sh(cmd):
 
 
 class Netns:
-    """One network namespace per host, each joined by a veth pair to a bridge in a
-    further namespace; the hosts' addresses exist only inside these namespaces. Removed
-    by close() (also on errors)."""
+    """One network namespace per host; the hosts' addresses exist only inside these
+    namespaces. Removed by close() (also on errors). Two topologies:
+      bridged  every host's veth on one bridge (a LAN: multicast discovery works)
+      routed   every host's veth to a router namespace that forwards unicast only (Linux
+               forwards no multicast without a multicast routing daemon), host addresses
+               /32 with proxy ARP: discovery must go through the discovery server
+    Routed is the default when the deployment names a discovery server: the run then
+    shows that it needs no multicast."""
 
-    def __init__(self, dep, tag=None):
+    def __init__(self, dep, tag=None, routed=None):
         if os.geteuid() != 0:
             raise DeploymentError("--all-hosts-netns needs root (ip netns)")
         if subprocess.run(["ip", "-V"], capture_output=True).returncode != 0:
             raise DeploymentError("--all-hosts-netns needs iproute2 (ip)")
         if not dep.order:
             raise DeploymentError("--all-hosts-netns: the deployment declares no hosts")
+        self.routed = dep.server is not None if routed is None else routed
         self.tag = str(tag or os.getpid() % 100000)
-        self.bridge = f"aar{self.tag}-br"
+        self.bridge = f"aar{self.tag}-" + ("rt" if self.routed else "br")
         self.ns = {}
         self.links = {}
+        self._made = []
         try:
             _sh(f"ip netns add {self.bridge}")
             self._made = [self.bridge]
-            _sh(f"ip netns exec {self.bridge} ip link add br0 type bridge")
-            _sh(f"ip netns exec {self.bridge} ip link set br0 up")
+            mid = f"ip netns exec {self.bridge}"
+            if self.routed:
+                _sh(f"{mid} sysctl -qw net.ipv4.ip_forward=1")
+            else:
+                _sh(f"{mid} ip link add br0 type bridge")
+                _sh(f"{mid} ip link set br0 up")
             for i, h in enumerate(dep.order):
                 addr = dep.address(h)
                 try:
@@ -193,13 +204,19 @@ class Netns:
                 self._made.append(ns)
                 _sh(f"ip link add {a} netns {ns} type veth peer name {b} netns {self.bridge}")
                 _sh(f"ip netns exec {ns} ip link set lo up")
-                _sh(f"ip netns exec {ns} ip addr add {addr}/{dep.prefix_len} dev {a}")
+                _sh(f"ip netns exec {ns} ip addr add {addr}/{32 if self.routed else dep.prefix_len} dev {a}")
                 _sh(f"ip netns exec {ns} ip link set {a} up")
-                _sh(f"ip netns exec {self.bridge} ip link set {b} master br0")
-                _sh(f"ip netns exec {self.bridge} ip link set {b} up")
+                if self.routed:
+                    _sh(f"ip netns exec {ns} ip route add default dev {a}")
+                    _sh(f"{mid} sysctl -qw net.ipv4.conf.{b}.proxy_arp=1")
+                    _sh(f"{mid} ip link set {b} up")
+                    _sh(f"{mid} ip route add {addr}/32 dev {b}")
+                else:
+                    _sh(f"{mid} ip link set {b} master br0")
+                    _sh(f"{mid} ip link set {b} up")
                 self.ns[h] = ns
                 self.links[h] = a
-        except Exception:
+        except BaseException:
             self.close()
             raise
 

@@ -20,6 +20,7 @@
 #include <thread>
 #include <tuple>
 
+#include "aar/scenario.h"
 #include "federation_util.h"
 #include "mcap.h"
 #include "record_types.h"
@@ -127,6 +128,38 @@ const char* kFiles[] = {"truth-1.csv", "truth-2.csv", "truth-3.csv", "history-1.
 
 }  // namespace
 
+// Placement (schema_deployment.cpp, Scenario::build_roster): first matching rule wins,
+// '*' patterns, default host; typos are refused before anything starts.
+TEST(Deployment, PlacementRulesAssignEveryParticipantAHostAndTyposAreRefused) {
+  const std::string base = read_file(kScenario);
+  const std::string dep = read_file(kThreeHosts);
+  const auto sc = aar::Scenario::parse(base + dep, "multi-3 + three-hosts");
+  std::map<std::string, std::string> host;
+  for (const auto& e : sc.roster()) host[e.name] = e.host;
+  EXPECT_EQ(host.size(), 12u);
+  for (const char* n : {"time-master", "atmosphere"}) EXPECT_EQ(host[n], "h1") << n;
+  for (const char* n : {"tanker", "receiver-1", "sensor-1", "guidance-1"}) EXPECT_EQ(host[n], "h2") << n;
+  for (const char* n : {"receiver-2", "sensor-2", "guidance-2", "receiver-3", "sensor-3", "guidance-3"})
+    EXPECT_EQ(host[n], "h3") << n;
+  // Without a deployment section nothing changes: every participant on "local".
+  for (const auto& e : aar::Scenario::parse(base, "multi-3").roster()) EXPECT_EQ(e.host, "local") << e.name;
+  auto refused = [&](const std::string& d, const std::string& what) {
+    try {
+      aar::Scenario::parse(base + d, "bad");
+      ADD_FAILURE() << "accepted: " << d;
+    } catch (const aar::ScenarioError& e) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  };
+  const std::string hosts = "deployment:\n  hosts: [{name: h1, address: 10.0.0.1}, {name: h2, address: 10.0.0.2}]\n";
+  refused(hosts + "  place: [{participant: tanker, host: h9}]\n", "host 'h9' is not in deployment.hosts");
+  refused(hosts + "  place: [{participant: tankr, host: h2}]\n", "'tankr' matches no participant");
+  refused(hosts + "  discovery_server: h7:11811\n", "deployment.discovery_server");
+  refused(hosts + "  discovery_server: h1:port\n", "is not a UDP port");
+  refused("deployment:\n  hosts: [{name: a, address: 1.2.3.4}, {name: a, address: 1.2.3.5}]\n", "appears twice");
+  refused(hosts + "  place: [{participant: tanker}]\n", "deployment.place[0].host");
+}
+
 // Every receiver of the three completes both of its attempts, each with its own strategy;
 // the run folder holds each receiver's results and plots.
 TEST(MultiReceiver, EveryReceiverCompletesItsAttemptsWithResultsAndPlotsPerReceiver) {
@@ -203,8 +236,8 @@ TEST(MultiReceiver, BowWaveOfReceiver2MovesDrogue2AndNotDrogue1) {
   EXPECT_EQ(b[2][steps].receiver_id(), 0);
 }
 
-// The run spread over three hosts (network namespaces joined by a bridge, no multicast
-// route: discovery goes through the Fast DDS discovery server on h1) gives the same
+// The run spread over three hosts (network namespaces joined by a router that forwards
+// unicast only: discovery goes through the Fast DDS discovery server on h1) gives the same
 // summary, histories and recorded samples as the run on one host (shared memory,
 // multicast discovery).
 TEST(Distributed, ThreeHostsWithDiscoveryServerMatchOneHostBitForBit) {
@@ -241,6 +274,31 @@ TEST(Distributed, ThreeHostsWithDiscoveryServerMatchOneHostBitForBit) {
   EXPECT_GT(r1.size(), 20000u);  // 19 samples a step, 1501 stamps
   EXPECT_EQ(r1.size(), r3.size());
   EXPECT_TRUE(r1 == r3) << "recorded samples differ between one host and three";
+}
+
+// The same three namespaces without the discovery server (multicast discovery): the
+// router between them forwards no multicast, so the hosts never meet and the master
+// gives up after its join timeout, listing the participants of h2 and h3. This is what
+// makes the test above a run without multicast.
+TEST(Distributed, WithoutTheDiscoveryServerTheRoutedHostsNeverMeet) {
+  std::string why;
+  if (!netns_available(&why)) GTEST_SKIP() << "cannot run here: " << why;
+  TempDir dir("multi-nods");
+  YAML::Node s = YAML::LoadFile(variant(dir, "base", 224, false, {}, 2));
+  s["run"]["join_timeout_s"] = 3;
+  s["run"]["qos_profile"] = "udp";
+  YAML::Node d = YAML::LoadFile(kThreeHosts);
+  d["deployment"]["discovery_server"] = "";
+  s["deployment"] = d["deployment"];
+  YAML::Emitter e;
+  e << s;
+  const auto l = launch({dir.write("s.yaml", e.c_str()), "--no-plots", "--all-hosts-netns", "--netns-topology",
+                         "routed", "--netns-tag", "n" + std::to_string(getpid() % 10000)},
+                        dir.path() / "run", 60);
+  EXPECT_NE(l.code, 0) << l.out;
+  EXPECT_NE(l.out.find("roster incomplete"), std::string::npos) << l.out;
+  for (const char* n : {"tanker (tanker)", "guidance-3 (guidance)"}) EXPECT_NE(l.out.find(n), std::string::npos) << n;
+  EXPECT_EQ(l.out.find("atmosphere (atmosphere)"), std::string::npos) << "h1's own participants do meet";
 }
 
 // A host dying (every process in h3 killed: receivers 2 and 3 with their sensors and
