@@ -8,11 +8,13 @@ them; aar-scenario --json reports each entry's host. Then:
   deploy/aar run SCEN [--deployment D] --host h2     start only h2's part of the run (on h2);
                                                       on the discovery server's host also
                                                       the server
-  deploy/aar run SCEN [--deployment D] --all-hosts-netns
+  deploy/aar run SCEN [--deployment D] --all-hosts-netns [--netns-topology routed|bridged]
                                                       every host in its own network namespace
-                                                      on this machine (bridge + veth pairs,
-                                                      the hosts' addresses only inside them;
-                                                      needs root): how the tests run 3 hosts
+                                                      on this machine (veth pairs to a router
+                                                      namespace forwarding unicast only, or to
+                                                      a bridge; the hosts' addresses only
+                                                      inside them; needs root): how the tests
+                                                      run 3 hosts
   deploy/aar run SCEN [--deployment D] --all-hosts-ssh
                                                       `ssh HOST deploy/aar run ... --host NAME`
                                                       for every host (same checkout path on
