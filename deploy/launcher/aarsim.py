@@ -39,6 +39,8 @@ def run_one(build, scenario, out_dir=None, domain=None, quiet=False, plots=True,
         src, tmp = hosts.prepare_scenario(scenario, deployment)
         info = federation.check_scenario(build, src)
     except (federation.ScenarioInvalid, hosts.DeploymentError, OSError) as e:
+        if tmp:
+            os.unlink(src)
         print(f"aar run: {e}\naar run: nothing was started.", file=sys.stderr)
         return 2, None, None
     run_dir = Path(out_dir) if out_dir else ROOT / "results" / f"{info['name']}-{stamp()}"
