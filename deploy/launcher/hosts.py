@@ -65,8 +65,11 @@ def prepare_scenario(scenario, deployment_file=None):
                 (doc.get("run") or {}).get("qos_profile"):
             return scenario, False
     else:
-        doc = yaml.safe_load(scenario.read_text()) or {}
-        d = yaml.safe_load(Path(deployment_file).read_text()) or {}
+        try:
+            doc = yaml.safe_load(scenario.read_text()) or {}
+            d = yaml.safe_load(Path(deployment_file).read_text()) or {}
+        except yaml.YAMLError as e:
+            raise DeploymentError(f"{scenario} or {deployment_file}: not valid YAML: {e}")
         if not isinstance(d, dict) or set(d) - {"deployment"} or not isinstance(d.get("deployment"), dict):
             raise DeploymentError(f"{deployment_file}: a deployment file holds one key, 'deployment' "
                                   "(hosts, place, discovery_server, ...); see deploy/deployments/")
