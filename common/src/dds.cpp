@@ -181,10 +181,15 @@ Security security_for(const Scenario& sc, const std::string& name, std::shared_p
   if (!sc.has("security.enabled") || !sc.get<bool>("security.enabled")) return Security();
   const std::string dir = sc.get<std::string>("security.dir");
   if (dir.empty()) {
-    throw DdsError(sc.origin() + ": security.enabled is true but security.dir is empty; make the material with "
-                   "`deploy/aar certs DIR --scenario " + sc.origin() + "` and set security.dir: DIR");
+    throw ScenarioError(sc.origin() + ": security.enabled is true but security.dir is empty; make the material with "
+                        "`deploy/aar certs DIR --scenario " + sc.origin() + "` and set security.dir: DIR");
   }
-  Security s = Security::from_dir(dir, name);
+  Security s;
+  try {
+    s = Security::from_dir(dir, name);
+  } catch (const DdsError& e) {
+    throw ScenarioError(sc.origin() + ": key 'security.dir': " + e.what());
+  }
   s.log = std::move(log);
   for (const auto& e : sc.roster())
     if (e.name == name) s.start_delay_s = 0.25 * e.index;

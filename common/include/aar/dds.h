@@ -78,7 +78,8 @@ struct Security {
 
 /// Security of participant `name` as the scenario asks (security.enabled, security.dir;
 /// a relative dir is taken from the working directory). Disabled when security.enabled
-/// is false. Throws DdsError for enabled security without usable material.
+/// is false. Throws ScenarioError (exit 2: nothing started) for enabled security without
+/// the material of `name`.
 /// Participants of one run are created 0.25 s apart (start_delay_s = 0.25 * roster
 /// index): with Fast DDS 2.9.1, secure participants created in the same instant left
 /// one pair unauthenticated forever in about 1 run of 10 here (never with 0.3 s apart).
