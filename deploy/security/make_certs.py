@@ -10,6 +10,7 @@ Makes, with Debian's openssl command line (OpenSSL 3):
                                 unauthenticated participant, join access control,
                                 discovery/liveliness/RTPS messages, metadata and data
                                 all ENCRYPTed (AES-GCM-GMAC), read/write access control
+                                (--protection payload: RTPS messages and metadata not)
   DIR/participants/NAME/        per roster participant (aar-scenario FILE --json):
       key.pem, cert.pem         identity (subject CN=NAME,O=aarsim) signed by the CA
       permissions.xml/.p7s      S/MIME-signed grant: publish only the role's outputs,
@@ -125,11 +126,15 @@ def smime_sign(d: Path, xml: Path, out: Path):
         "-inkey", str(d / "ca.key"))
 
 
-def governance_xml():
+def governance_xml(protection="full"):
+    # full: every RTPS message, every submessage and every payload ENCRYPTed;
+    # payload: only the payloads (and the secure discovery/liveliness channels).
+    rtps, meta = ("ENCRYPT", "ENCRYPT") if protection == "full" else ("NONE", "NONE")
     return f"""<?xml version="1.0" encoding="UTF-8"?>
-<!-- aarsim run governance (OMG DDS-SECURITY 1.1, 9.4.1.2): authenticated and permitted
-     participants only; every RTPS message, the discovery and liveliness channels, the
-     submessages (metadata) and the payloads of every topic encrypted (AES-GCM-GMAC). -->
+<!-- aarsim run governance (OMG DDS-SECURITY 1.1, 9.4.1.2), protection "{protection}":
+     authenticated and permitted participants only; the discovery and liveliness channels
+     and the payloads of every topic encrypted (AES-GCM-GMAC); with "full" also every RTPS
+     message and every submessage (metadata). -->
 <dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
      xsi:noNamespaceSchemaLocation="omg_shared_ca_governance.xsd">
   <domain_access_rules>
@@ -139,7 +144,7 @@ def governance_xml():
       <enable_join_access_control>true</enable_join_access_control>
       <discovery_protection_kind>ENCRYPT</discovery_protection_kind>
       <liveliness_protection_kind>ENCRYPT</liveliness_protection_kind>
-      <rtps_protection_kind>ENCRYPT</rtps_protection_kind>
+      <rtps_protection_kind>{rtps}</rtps_protection_kind>
       <topic_access_rules>
         <topic_rule>
           <topic_expression>*</topic_expression>
@@ -147,7 +152,7 @@ def governance_xml():
           <enable_liveliness_protection>true</enable_liveliness_protection>
           <enable_read_access_control>true</enable_read_access_control>
           <enable_write_access_control>true</enable_write_access_control>
-          <metadata_protection_kind>ENCRYPT</metadata_protection_kind>
+          <metadata_protection_kind>{meta}</metadata_protection_kind>
           <data_protection_kind>ENCRYPT</data_protection_kind>
         </topic_rule>
       </topic_access_rules>
@@ -247,6 +252,9 @@ def main(argv=None):
     ap.add_argument("--build", default=str(ROOT / "build"), help="build folder (for bin/aar-scenario)")
     ap.add_argument("--days", type=int, default=365, help="validity of the CA and identities")
     ap.add_argument("--force", action="store_true", help="replace existing material in DIR")
+    ap.add_argument("--protection", choices=["full", "payload"], default="full",
+                    help="full: RTPS messages, submessages and payloads encrypted; payload: payloads only "
+                         "(cheaper; authentication and access control the same)")
     ap.add_argument("--issue", metavar="NAME", help="add one identity signed by DIR's CA")
     ap.add_argument("--role", help="role of --issue NAME (permissions)")
     ap.add_argument("--not-before", help="start of --issue validity, YYYYMMDDHHMMSSZ (UTC)")
@@ -276,7 +284,7 @@ def main(argv=None):
             shutil.rmtree(d / sub, ignore_errors=True)
     d.mkdir(parents=True, exist_ok=True)
     make_ca(d, a.days, info["name"])
-    (d / "governance.xml").write_text(governance_xml())
+    (d / "governance.xml").write_text(governance_xml(a.protection))
     smime_sign(d, d / "governance.xml", d / "governance.p7s")
     for e in info["roster"]:
         issue(d, e["name"], e["role"], a.days)

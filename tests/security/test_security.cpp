@@ -394,8 +394,21 @@ TEST(Security, CaptureOfASecureRunHoldsNoPlaintextMarker) {
   if (!why.empty()) GTEST_SKIP() << why;
   const std::string wire_secure = capture(dir, "secure", [&] { s = run_federation(secure, dir.path() / "secure"); }, why);
   if (!why.empty()) GTEST_SKIP() << why;
+  // The cheaper governance (make_certs.py --protection payload) encrypts the payloads too.
+  const std::string light = dir.str() + "/light";
+  ASSERT_EQ(sh(std::string(AAR_PYTHON) + " " + make_certs() + " " + light + " --protection payload --scenario " + plain +
+               " --build " + build_dir() + " > /dev/null"),
+            0);
+  const auto secure_light = dir.write("light.yaml", scenario(218, light, "udp", marker));
+  RunResult l;
+  const std::string wire_light = capture(dir, "light", [&] { l = run_federation(secure_light, dir.path() / "light"); }, why);
+  if (!why.empty()) GTEST_SKIP() << why;
   expect_unchanged(p, marker);
   expect_unchanged(s, marker);
+  expect_unchanged(l, marker);
+  ASSERT_GT(wire_light.size(), 10000u);
+  EXPECT_EQ(count(wire_light, m_int), 0u);
+  EXPECT_EQ(count(wire_light, m_dbl), 0u);
   ASSERT_GT(wire_plain.size(), 10000u);
   ASSERT_GT(wire_secure.size(), 10000u);
   EXPECT_GT(count(wire_plain, m_int), 0u) << "the plain capture should show the marker (else the check proves nothing)";
@@ -406,5 +419,6 @@ TEST(Security, CaptureOfASecureRunHoldsNoPlaintextMarker) {
   // certificates and permissions documents (handshake) travel in clear.
   EXPECT_GT(count(wire_secure, "<topic>aar/TestSignal</topic>"), 0u);
   std::cout << "capture: plain " << wire_plain.size() << " bytes, marker " << count(wire_plain, m_int)
-            << "x; secure " << wire_secure.size() << " bytes, marker 0x\n";
+            << "x; secure " << wire_secure.size() << " bytes, payload-only " << wire_light.size()
+            << " bytes, marker 0x\n";
 }
