@@ -1,5 +1,7 @@
 #include "aar/dds.h"
 
+#include <dlfcn.h>
+
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/log/Log.hpp>
 #include <spdlog/spdlog.h>
@@ -22,13 +24,19 @@ std::string qos_profile_path(const std::string& name) {
   if (name.size() > 4 && name.substr(name.size() - 4) == ".xml") return name;
   std::vector<std::string> dirs;
   if (const char* d = std::getenv("AAR_QOS_DIR")) dirs.emplace_back(d);
-  dirs.emplace_back(AAR_DEFAULT_QOS_DIR);
+  // An installed SDK: <prefix>/lib/libaar_common.so -> <prefix>/share/aarsim/qos.
+  Dl_info info;
+  if (dladdr(reinterpret_cast<void*>(&qos_profile_path), &info) && info.dli_fname) {
+    dirs.push_back((std::filesystem::path(info.dli_fname).parent_path() / ".." / "share" / "aarsim" / "qos").string());
+  }
+  dirs.emplace_back(AAR_DEFAULT_QOS_DIR);  // the source tree
   for (const auto& d : dirs) {
     auto p = std::filesystem::path(d) / (name + ".xml");
     if (std::filesystem::exists(p)) return p.string();
   }
-  throw DdsError("QoS profile '" + name + "' not found (looked for " + name + ".xml in " +
-                 (dirs.size() > 1 ? dirs[0] + " and " : std::string()) + dirs.back() +
+  std::string looked;
+  for (const auto& d : dirs) looked += (looked.empty() ? "" : ", ") + d;
+  throw DdsError("QoS profile '" + name + "' not found (looked for " + name + ".xml in " + looked +
                  "); set run.qos_profile to local, udp or discovery, or AAR_QOS_DIR");
 }
 

@@ -158,8 +158,11 @@ void RecorderNode::configure(NodeContext& ctx) {
   chunk_steps_ = static_cast<uint32_t>(sc.get<int64_t>("recorder.chunk_steps"));
   const auto path = ctx.run_dir() / sc.get<std::string>("recorder.file");
   writer_ = std::make_unique<mcap::Writer>(path, wo);
+  // Same identity as the recorder's own participant in a secure run.
+  auto sec = security_for(sc, ctx.self().name);
+  sec.start_delay_s = 0.0;
   side_ = std::make_unique<Participant>(sc.domain(), sc.get<std::string>("run.qos_profile"),
-                                        ctx.self().name + "-last-step");
+                                        ctx.self().name + "-last-step", sec);
   t_start_ = std::chrono::steady_clock::now();
 
   // Scenario first (outside chunks), so any reader of even a truncated file has it.
