@@ -1,5 +1,7 @@
 #include "node.h"
 
+#include "aar/convert.h"
+
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -11,20 +13,8 @@ namespace aar::guidance {
 
 namespace {
 
-msg::Vec3 to_msg(const Eigen::Vector3d& v) {
-  msg::Vec3 m;
-  m.x(v.x());
-  m.y(v.y());
-  m.z(v.z());
-  return m;
-}
 
-Eigen::Vector3d from_msg(const msg::Vec3& m) { return {m.x(), m.y(), m.z()}; }
 
-Eigen::Vector3d vec3(const Scenario& sc, const std::string& key) {
-  const auto a = sc.vec3(key);
-  return {a[0], a[1], a[2]};
-}
 
 nlohmann::json jvec(const Eigen::Vector3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }
 
@@ -50,7 +40,7 @@ void GuidanceNode::configure(NodeContext& ctx) {
 
   IlcParams ip;
   ip.strategy = sc.get<int>(k + "strategy");
-  ip.kp = vec3(sc, k + "kp");
+  ip.kp = scenario_vec3(sc, k + "kp");
   ip.xa_m = sc.get<double>(k + "xa_m");
 
   CycleParams cp;
@@ -71,7 +61,7 @@ void GuidanceNode::configure(NodeContext& ctx) {
   cp.min_observe_samples = sc.get<int>(k + "min_observe_samples");
   cp.standby_tolerance_m = sc.get<double>(k + "standby_tolerance_m");
   cp.settle_timeout_s = sc.get<double>(k + "settle_timeout_s");
-  cp.start_reference_d = vec3(sc, r + "start_d_m");
+  cp.start_reference_d = scenario_vec3(sc, r + "start_d_m");
 
   // Flight condition and the pendulum estimator (Eqs. 17-22).
   altitude_m_ = sc.get<double>("tanker.altitude_m");
@@ -84,7 +74,7 @@ void GuidanceNode::configure(NodeContext& ctx) {
   ep.pendulum.theta0_rad = sc.get<double>(k + "pendulum_theta0_deg") * M_PI / 180.0;
   ep.pendulum.ref_speed_mps = sc.get<double>(k + "bow_force_ref_speed_mps");
   ep.pendulum.ref_density_kgpm3 = sc.get<double>(k + "bow_force_ref_density_kgpm3");
-  ep.bow_force_ref_n = vec3(sc, k + "bow_force_n");
+  ep.bow_force_ref_n = scenario_vec3(sc, k + "bow_force_n");
 
   const std::string sp = sc.get<std::string>(k + "store_path");
   store_path_ = sp.empty() ? ctx.run_dir() / "learned_offsets.json" : std::filesystem::path(sp);

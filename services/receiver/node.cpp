@@ -1,5 +1,7 @@
 #include "node.h"
 
+#include "aar/convert.h"
+
 #include <cmath>
 #include <string>
 
@@ -13,18 +15,6 @@
 namespace aar::receiver {
 
 namespace {
-msg::Vec3 to_msg(const Eigen::Vector3d& v) {
-  msg::Vec3 m;
-  m.x(v.x());
-  m.y(v.y());
-  m.z(v.z());
-  return m;
-}
-Eigen::Vector3d from_msg(const msg::Vec3& m) { return {m.x(), m.y(), m.z()}; }
-Eigen::Vector3d vec(const Scenario& sc, const std::string& k) {
-  const auto a = sc.vec3(k);
-  return {a[0], a[1], a[2]};
-}
 }  // namespace
 
 void ReceiverNode::configure(NodeContext& ctx) {
@@ -42,9 +32,9 @@ void ReceiverNode::configure(NodeContext& ctx) {
   vel_limit_ = sc.get<double>(r + "velocity_limit_mps");
   const double theta0 = 20.5 * M_PI / 180.0;  // paper Table 1 equilibrium hose angle
   const double lh = sc.get<double>(d + "hose_length_m");
-  nominal_origin_ = Eigen::Vector3d(0.0, 0.0, -h) + vec(sc, d + "mount_m") +
+  nominal_origin_ = Eigen::Vector3d(0.0, 0.0, -h) + scenario_vec3(sc, d + "mount_m") +
                     lh * Eigen::Vector3d(-std::cos(theta0), 0.0, std::sin(theta0));
-  start_d_ = vec(sc, r + "start_d_m");
+  start_d_ = scenario_vec3(sc, r + "start_d_m");
   ref_d_ = start_d_;
   const Eigen::Vector3d start_probe = nominal_origin_ + start_d_;
   const std::string model = sc.get<std::string>(r + "model");
@@ -59,8 +49,8 @@ void ReceiverNode::configure(NodeContext& ctx) {
       c.speed_mps = speed_;
       c.altitude_m = h;
       c.air = {isa.density, isa.speed_of_sound};
-      c.probe_b = vec(sc, r + "probe_b_m");
-      c.forebody_b = vec(sc, r + "forebody_b_m");
+      c.probe_b = scenario_vec3(sc, r + "probe_b_m");
+      c.forebody_b = scenario_vec3(sc, r + "forebody_b_m");
       c.start_probe_ned = start_probe;
       c.autopilot.cls = cls;
       c.autopilot.max_position_error = sc.get<double>(r + "autopilot.max_position_error_m");
@@ -77,13 +67,13 @@ void ReceiverNode::configure(NodeContext& ctx) {
       const double bw = sc.get<double>(r + "reduced.bandwidth_rad_s");
       c.bandwidth = bw > 0.0 ? bw : class_reference_bandwidth(cls);
       c.damping = sc.get<double>(r + "reduced.damping");
-      c.offset_ned = vec(sc, r + "reduced.offset_m");
-      c.sigma = vec(sc, r + "reduced.noise_sigma_m");
-      c.bound = vec(sc, r + "reduced.noise_bound_m");
+      c.offset_ned = scenario_vec3(sc, r + "reduced.offset_m");
+      c.sigma = scenario_vec3(sc, r + "reduced.noise_sigma_m");
+      c.bound = scenario_vec3(sc, r + "reduced.noise_bound_m");
       c.tau = sc.get<double>(r + "reduced.noise_tau_s");
       c.seed = sc.get<uint64_t>(r + "reduced.seed");
-      c.probe_b = vec(sc, r + "probe_b_m");
-      c.forebody_b = vec(sc, r + "forebody_b_m");
+      c.probe_b = scenario_vec3(sc, r + "probe_b_m");
+      c.forebody_b = scenario_vec3(sc, r + "forebody_b_m");
       c.start_probe_ned = start_probe;
       c.start_vel_ned = {speed_, 0.0, 0.0};
       model_ = std::make_unique<ReducedReceiver>(c);

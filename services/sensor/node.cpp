@@ -1,23 +1,11 @@
 #include "node.h"
 
+#include "aar/convert.h"
+
 #include <cmath>
 #include <string>
 
 namespace aar::sensor {
-
-namespace {
-
-msg::Vec3 to_msg(const Eigen::Vector3d& v) {
-  msg::Vec3 m;
-  m.x(v.x());
-  m.y(v.y());
-  m.z(v.z());
-  return m;
-}
-
-Eigen::Vector3d from_msg(const msg::Vec3& m) { return {m.x(), m.y(), m.z()}; }
-
-}  // namespace
 
 SensorParams params_from_scenario(const Scenario& sc, uint16_t receiver_id) {
   const size_t i = sc.receiver_index(receiver_id);
