@@ -264,9 +264,10 @@ Scenario Scenario::parse(const std::string& text, const std::string& origin) {
     if (!used_drogues.insert(d).second)
       v.fail(k + ".drogue", "drogue " + std::to_string(d) + " already serves another receiver (one receiver per drogue)");
   }
-  if (s.dt() * 1.0 > s.root_["run"]["duration_s"].as<double>())
+  if (s.root_["run"]["dt_s"].as<double>() > s.root_["run"]["duration_s"].as<double>())
     v.fail("run.duration_s", "shorter than one step (run.dt_s)");
   s.build_roster();
+  s.cache();
   return s;
 }
 
@@ -434,21 +435,19 @@ std::array<double, 3> Scenario::vec3(const std::string& path) const {
   return {n[0].as<double>(), n[1].as<double>(), n[2].as<double>()};
 }
 
-std::string Scenario::name() const { return root_["name"].as<std::string>(); }
-uint64_t Scenario::seed() const { return root_["seed"].as<uint64_t>(); }
-uint32_t Scenario::run_id() const {
-  uint32_t h = 2166136261u;
-  for (unsigned char c : name() + ":" + std::to_string(seed())) {
+void Scenario::cache() {
+  name_ = root_["name"].as<std::string>();
+  seed_ = root_["seed"].as<uint64_t>();
+  uint32_t h = 2166136261u;  // FNV-1a of "name:seed"
+  for (unsigned char c : name_ + ":" + std::to_string(seed_)) {
     h ^= c;
     h *= 16777619u;
   }
-  return h;
+  run_id_ = h;
+  dt_ = root_["run"]["dt_s"].as<double>();
+  end_step_ = static_cast<uint32_t>(std::llround(root_["run"]["duration_s"].as<double>() / dt_));
+  domain_ = root_["run"]["domain"].as<int>();
 }
-double Scenario::dt() const { return root_["run"]["dt_s"].as<double>(); }
-uint32_t Scenario::end_step() const {
-  return static_cast<uint32_t>(std::llround(root_["run"]["duration_s"].as<double>() / dt()));
-}
-int Scenario::domain() const { return root_["run"]["domain"].as<int>(); }
 
 const RosterEntry& Scenario::participant(const std::string& name) const {
   for (const auto& e : roster_)

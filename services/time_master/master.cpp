@@ -38,12 +38,15 @@ TimeMaster::TimeMaster(const Scenario& sc, const RosterEntry& self, std::shared_
     if (!rc) throw DdsError("cannot create a read condition");
     waitset_.attach_condition(*rc);
     read_conditions_.emplace_back(r, rc);
-    auto& c = r->get_statuscondition();
-    dds::StatusMask mask = dds::StatusMask::liveliness_changed();
-    mask << dds::StatusMask::subscription_matched();
-    c.set_enabled_statuses(mask);
-    waitset_.attach_condition(c);
   }
+  // Only the StepDone reader's status changes matter (poll() reads them, which resets
+  // them). A status condition whose status is never read stays triggered and would turn
+  // every wait into a busy loop (it did, with the Join reader's: 40 % of the CPU).
+  auto& c = done_reader_->get_statuscondition();
+  dds::StatusMask mask = dds::StatusMask::liveliness_changed();
+  mask << dds::StatusMask::subscription_matched();
+  c.set_enabled_statuses(mask);
+  waitset_.attach_condition(c);
   for (const auto& e : sc_.roster()) {
     if (e.index == self_.index) continue;
     Peer p;
@@ -55,7 +58,7 @@ TimeMaster::TimeMaster(const Scenario& sc, const RosterEntry& self, std::shared_
 }
 
 TimeMaster::~TimeMaster() {
-  for (auto* r : {join_reader_, done_reader_}) waitset_.detach_condition(r->get_statuscondition());
+  waitset_.detach_condition(done_reader_->get_statuscondition());
   for (auto& [r, rc] : read_conditions_) {
     waitset_.detach_condition(*rc);
     r->delete_readcondition(rc);

@@ -45,13 +45,17 @@ class Scenario {
   YAML::Node node(const std::string& path) const;  // throws ScenarioError if absent
   bool has(const std::string& path) const;
 
-  std::string name() const;
-  uint64_t seed() const;         // master seed
-  uint32_t run_id() const;       // hash of name and master seed
-  double dt() const;             // [s] step length
-  uint32_t end_step() const;     // number of steps: round(duration / dt)
-  int domain() const;            // DDS domain id
-  void set_domain(int d) { root_["run"]["domain"] = d; }
+  // Cached at load (they are read every step; a YAML lookup costs microseconds).
+  const std::string& name() const { return name_; }
+  uint64_t seed() const { return seed_; }          // master seed
+  uint32_t run_id() const { return run_id_; }      // hash of name and master seed
+  double dt() const { return dt_; }                // [s] step length
+  uint32_t end_step() const { return end_step_; }  // number of steps: round(duration / dt)
+  int domain() const { return domain_; }           // DDS domain id
+  void set_domain(int d) {
+    root_["run"]["domain"] = d;
+    domain_ = d;
+  }
 
   const std::vector<RosterEntry>& roster() const { return roster_; }
   const RosterEntry& participant(const std::string& name) const;  // throws if unknown
@@ -70,7 +74,14 @@ class Scenario {
   YAML::Node root_;
   std::string origin_;
   std::vector<RosterEntry> roster_;
+  std::string name_;
+  uint64_t seed_ = 0;
+  uint32_t run_id_ = 0;
+  double dt_ = 0.0;
+  uint32_t end_step_ = 0;
+  int domain_ = 0;
   void build_roster();
+  void cache();
 };
 
 /// Seed for one random process, derived from the master seed and a stream name
