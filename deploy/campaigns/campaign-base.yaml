@@ -1,5 +1,6 @@
-# Base scenario of the Table 2 campaign: Table 1 condition, bow wave and wake on,
-# many attempts per run (the campaign sets strategy, turbulence level and seed).
+# Base scenario of the Table 2 campaign: Table 1 condition, bow wave and wake on, the
+# reduced receiver. The campaign sets strategy, turbulence level, seed and (with its
+# `attempts` key) the number of attempts and run.duration_s; alone it flies 10 attempts.
 name: table2-base
 description: "base of the Table 2 campaign"
 seed: 1

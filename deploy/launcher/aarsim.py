@@ -172,10 +172,23 @@ def main():
     c = sub.add_parser("campaign", help="Monte Carlo campaign")
     c.add_argument("campaign", nargs="?", default=str(ROOT / "deploy" / "campaigns" / "table2.yaml"))
     c.add_argument("--out")
-    c.add_argument("--jobs", type=int, default=max(1, (os.cpu_count() or 2)))
-    c.add_argument("--domain-base", type=int, default=100)
-    c.add_argument("--in-process", action="store_true",
-                   help="run each federation as one in-process composition (no DDS; same results, faster)")
+    c.add_argument("--jobs", type=int, default=max(1, (os.cpu_count() or 2)), help="runs at once (default: cores)")
+    c.add_argument("--domain-base", type=int, default=10,
+                   help="DDS domains domain-base .. + jobs - 1 (DDS runs and --verify-dds; tests use 100-199)")
+    cm = c.add_mutually_exclusive_group()
+    cm.add_argument("--in-process", dest="in_process", action="store_const", const=True, default=None,
+                    help="each run one in-process composition, no DDS (the default unless the campaign says "
+                         "mode: dds; same results, ~15x less CPU)")
+    cm.add_argument("--dds", dest="in_process", action="store_const", const=False,
+                    help="each run a federation of separate processes over DDS, on its own domain")
+    c.add_argument("--seeds", type=int, help="seeds 1..N instead of the campaign's")
+    c.add_argument("--attempts", type=int, help="docking attempts per run instead of the campaign's "
+                   "(run.duration_s follows)")
+    c.add_argument("--verify-dds", type=int, default=0, metavar="N",
+                   help="also fly N short runs (2 attempts) as DDS federations and in-process and check that "
+                        "their docking events are identical")
+    c.add_argument("--keep-timeseries", action="store_true",
+                   help="keep each run's per-step truth/history CSVs (deleted by default: ~20 MB per 1000 s)")
     k = sub.add_parser("check", help="validate a scenario")
     k.add_argument("scenario")
     b = sub.add_parser("bench", help="benchmarks")
@@ -215,7 +228,9 @@ def main():
         sys.exit(0)
     if a.cmd == "campaign":
         import campaign
-        sys.exit(campaign.run_campaign(a.build, a.campaign, a.out, a.jobs, a.domain_base, run_one, a.in_process))
+        sys.exit(campaign.run_campaign(a.build, a.campaign, a.out, a.jobs, a.domain_base, run_one, a.in_process,
+                                       seeds=a.seeds, attempts=a.attempts, verify=a.verify_dds,
+                                       keep_timeseries=a.keep_timeseries))
     if a.cmd == "bench":
         import bench
         if a.what == "scale":

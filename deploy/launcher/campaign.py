@@ -1,24 +1,42 @@
 """`deploy/aar campaign`: Monte Carlo over strategies x turbulence levels x seeds.
 
-Each run is a whole federation (separate processes over DDS) on its own DDS domain;
-`--jobs` federations run at once. Campaign file (YAML):
+How runs are made (the "mix"): by default every run is an in-process composition
+(aar-federation: all services in one process, no DDS; the same bits as the federation of
+separate processes, tests/composition). `mode: dds` in the campaign file or `--dds` runs
+each as a federation of separate processes over DDS, each on its own DDS domain.
+`--jobs` runs at once (default: the number of cores). A DDS run costs about 15x the
+CPU of an in-process run (13 vs 0.85 CPU s per docking attempt, measured on 2 cores:
+Fast DDS wake-ups in six processes every step), so in-process is the fast choice.
+`--verify-dds N` additionally flies N short runs of the campaign both ways and checks
+that they give identical docking events.
+
+Campaign file (YAML):
 
   name: table2
-  base: ../scenarios/campaign-base.yaml   # scenario every run starts from (relative to this file)
+  base: campaign-base.yaml       # scenario every run starts from (relative to this file)
   strategies: [1, 2, 3]
   turbulence: [small, light, moderate]
-  seeds: 4                                 # seeds 1..4 (or an explicit list)
-  count_from_attempt: 4                    # attempts 1..3 are the learning transient
-  set: {receivers[0].guidance.attempts: 12}   # further overrides, dotted paths
+  seeds: 2                       # seeds 1..2 (or an explicit list)
+  attempts: 53                   # optional: docking attempts per run (receivers[0].guidance.attempts);
+                                 # run.duration_s then follows (start_s + (attempts - 1) cycle_s + tail_s)
+  tail_s: 80                     # optional: simulated time after the last attempt's slot (default 80)
+  count_from_attempt: 4          # attempts 1..3 are the learning transient
+  min_counted_attempts: 100      # optional: cells with fewer counted attempts are reported short
+  mode: in-process               # optional: in-process (default) or dds
+  set: {"receivers[0].guidance.kp": [0.7, 0.7, 0.7]}   # further overrides, dotted paths (quoted)
 
 Success rate (as the paper's Table 2): the fraction of counted attempts (index >=
 count_from_attempt) with Delta R(T) < R_C; an aborted attempt counts as a failure.
+Attempts a run did not reach before its end are not counted and are reported; a failed
+run (a process exited non-zero) is not counted, is listed, and makes the exit code 1.
 """
 import concurrent.futures as cf
 import csv
 import datetime
 import json
+import os
 import re
+import resource
 import sys
 import threading
 import time
@@ -26,7 +44,12 @@ from pathlib import Path
 
 import yaml
 
+import federation
 import results
+
+KNOWN_KEYS = {"name", "description", "base", "strategies", "turbulence", "seeds", "count_from_attempt", "set",
+              "attempts", "tail_s", "min_counted_attempts", "mode"}
+MODES = ("in-process", "dds")
 
 
 def set_path(doc, path, value):
@@ -55,10 +78,11 @@ def set_path(doc, path, value):
 def load_campaign(path):
     path = Path(path)
     c = yaml.safe_load(path.read_text()) or {}
-    known = {"name", "description", "base", "strategies", "turbulence", "seeds", "count_from_attempt", "set"}
-    unknown = set(c) - known
+    if not isinstance(c, dict):
+        raise ValueError(f"{path}: a campaign file is a mapping of keys")
+    unknown = set(c) - KNOWN_KEYS
     if unknown:
-        raise ValueError(f"{path}: unknown key(s) {sorted(unknown)}; known: {sorted(known)}")
+        raise ValueError(f"{path}: unknown key(s) {sorted(unknown)}; known: {sorted(KNOWN_KEYS)}")
     for k in ("base", "strategies", "turbulence", "seeds"):
         if k not in c:
             raise ValueError(f"{path}: key '{k}' missing")
@@ -70,127 +94,386 @@ def load_campaign(path):
     c.setdefault("count_from_attempt", 4)
     c.setdefault("set", {})
     c.setdefault("name", path.stem)
+    c.setdefault("tail_s", 80.0)
+    c.setdefault("min_counted_attempts", 0)
+    c.setdefault("mode", "in-process")
+    if c["mode"] not in MODES:
+        raise ValueError(f"{path}: key 'mode': '{c['mode']}' is not one of {list(MODES)}")
+    if c.get("attempts") is not None:
+        if not isinstance(c["attempts"], int) or c["attempts"] < 1:
+            raise ValueError(f"{path}: key 'attempts': an integer >= 1 (got {c['attempts']!r})")
+        if c["attempts"] < c["count_from_attempt"]:
+            raise ValueError(f"{path}: key 'attempts' ({c['attempts']}) is below count_from_attempt "
+                             f"({c['count_from_attempt']}): no attempt would be counted")
+    if not isinstance(c["set"], dict):
+        raise ValueError(f"{path}: key 'set': a mapping of dotted paths to values")
     return c
 
 
-def run_campaign(build, campaign_file, out_dir, jobs, domain_base, run_one, in_process=False):
+def get_path(doc, path, default=None):
+    cur = doc
+    for p in re.findall(r"[^.\[\]]+|\[\d+\]", path):
+        if p.startswith("["):
+            i = int(p[1:-1])
+            if not isinstance(cur, list) or len(cur) <= i:
+                return default
+            cur = cur[i]
+        else:
+            if not isinstance(cur, dict) or p not in cur:
+                return default
+            cur = cur[p]
+    return cur
+
+
+def auto_duration(build, doc, attempts, tail_s, tmp_dir):
+    """run.duration_s for `attempts` attempts: the last attempt's slot (guidance start_s +
+    (attempts - 1) cycle_s, from the effective scenario: defaults included) plus tail_s."""
+    probe = Path(tmp_dir) / "duration-probe.yaml"
+    eff = Path(tmp_dir) / "duration-probe.effective.yaml"
+    probe.write_text(yaml.safe_dump(doc, sort_keys=False))
     try:
-        c = load_campaign(campaign_file)
-    except (ValueError, yaml.YAMLError) as e:
-        print(f"aar campaign: {e}", file=sys.stderr)
-        return 2
-    stamp = datetime.datetime.now().strftime("%Y%m%d-%H%M%S")
-    out = Path(out_dir) if out_dir else Path(__file__).resolve().parents[2] / "results" / f"campaign-{c['name']}-{stamp}"
-    (out / "scenarios").mkdir(parents=True, exist_ok=True)
+        federation.check_scenario(build, probe, effective=eff)
+        e = yaml.safe_load(eff.read_text())
+    finally:
+        for f in (probe, eff):
+            if f.exists():
+                f.unlink()
+    g = get_path(e, "receivers[0].guidance", {}) or {}
+    return float(g["start_s"]) + (attempts - 1) * float(g["cycle_s"]) + float(tail_s)
+
+
+def make_scenarios(build, c, out, attempts_override=None):
+    """The grid [(strategy, turbulence, seed)] and one scenario file per run."""
     base = yaml.safe_load(c["base_path"].read_text())
+    attempts = attempts_override or c.get("attempts")
     grid = [(s, t, seed) for s in c["strategies"] for t in c["turbulence"] for seed in c["seed_list"]]
-    files = []
+    duration = None
+    files, docs = [], []
     for (s, t, seed) in grid:
         doc = json.loads(json.dumps(base))
         doc["name"] = f"{c['name']}-s{s}-{t}-seed{seed}"
         doc["seed"] = seed
         set_path(doc, "receivers[0].guidance.strategy", s)
         set_path(doc, "atmosphere.turbulence.level", t)
+        if attempts:
+            set_path(doc, "receivers[0].guidance.attempts", int(attempts))
         for k, v in c["set"].items():
             set_path(doc, k, v)
+        if attempts and "run.duration_s" not in c["set"]:
+            if duration is None:
+                duration = auto_duration(build, doc, int(attempts), c["tail_s"], out)
+            set_path(doc, "run.duration_s", duration)
         f = out / "scenarios" / f"{doc['name']}.yaml"
         f.write_text(yaml.safe_dump(doc, sort_keys=False))
         files.append(f)
+        docs.append(doc)
+    return grid, files, docs
+
+
+def _drop_timeseries(run_dir):
+    """The per-step CSVs (truth, history) of a run: ~20 MB per 1000 simulated s; the
+    campaign uses only the docking events and summary."""
+    for pat in ("truth-*.csv", "history-*.csv"):
+        for f in Path(run_dir).glob(pat):
+            try:
+                f.unlink()
+            except OSError:
+                pass
+
+
+def _events_lines(run_dir):
+    out = {}
+    for f in sorted(Path(run_dir).glob("events-*.jsonl")):
+        out[f.name] = [json.loads(x) for x in f.read_text().splitlines() if x.strip()]
+    return out
+
+
+def verify_dds(build, c, out, grid, docs, runs, n, jobs, domain_base, run_one, attempts=2):
+    """n short runs (the first `attempts` attempts of n runs of the grid, spread over its
+    cells), each flown as a DDS federation and in-process; their docking events must be
+    identical, and equal to the first `attempts` attempts of the campaign's own run."""
+    if n <= 0:
+        return []
+    vdir = out / "verify-dds"
+    (vdir / "scenarios").mkdir(parents=True, exist_ok=True)
+    # Along the diagonal of the table (strategy 1 small, 2 light, 3 moderate, ...), seeds in turn.
+    picks = []
+    for j in range(n):
+        key = (c["strategies"][j % len(c["strategies"])], c["turbulence"][j % len(c["turbulence"])],
+               c["seed_list"][j % len(c["seed_list"])])
+        if grid.index(key) not in picks:
+            picks.append(grid.index(key))
+    duration = None
+    jobs_list = []
+    for i in picks:
+        doc = json.loads(json.dumps(docs[i]))
+        doc["name"] = doc["name"] + f"-verify{attempts}"
+        set_path(doc, "receivers[0].guidance.attempts", attempts)
+        if duration is None:
+            duration = auto_duration(build, doc, attempts, c["tail_s"], vdir)
+        set_path(doc, "run.duration_s", duration)
+        f = vdir / "scenarios" / f"{doc['name']}.yaml"
+        f.write_text(yaml.safe_dump(doc, sort_keys=False))
+        jobs_list.append((i, f, "dds"))
+        jobs_list.append((i, f, "in-process"))
+    print(f"aar campaign: --verify-dds: {len(picks)} run(s) truncated to {attempts} attempts ({duration:.0f} s "
+          f"simulated), each as a DDS federation and in-process", file=sys.stderr)
+    lock = threading.Lock()
+    free = list(range(domain_base, domain_base + max(1, jobs)))
+    got = {}
+
+    def work(j):
+        i, f, mode = jobs_list[j]
+        with lock:
+            dom = free.pop()
+        t0 = time.monotonic()
+        try:
+            code, run_dir, _ = run_one(build, f, vdir / mode / f.stem, domain=dom, quiet=True, plots=False,
+                                       in_process=(mode == "in-process"))
+        except Exception as e:  # reported, not raised
+            code, run_dir = f"exception {e!r}", None
+        finally:
+            with lock:
+                free.append(dom)
+        return j, code, run_dir, time.monotonic() - t0
+
+    with cf.ThreadPoolExecutor(max_workers=max(1, jobs)) as ex:
+        for j, code, run_dir, wall in ex.map(work, range(len(jobs_list))):
+            got[j] = (code, run_dir, wall)
+    report = []
+    for k in range(0, len(jobs_list), 2):
+        i = jobs_list[k][0]
+        (cd, dd, wd), (ci, di, wi) = got[k], got[k + 1]
+        s, t, seed = grid[i]
+        item = {"strategy": s, "turbulence": t, "seed": seed, "attempts": attempts, "dds_exit": cd,
+                "in_process_exit": ci, "dds_wall_s": wd, "in_process_wall_s": wi}
+        if cd != 0 or ci != 0:
+            item["identical"] = False
+            item["why"] = f"a run failed (DDS exit {cd}, in-process exit {ci})"
+        else:
+            ed, ei = _events_lines(dd), _events_lines(di)
+            full = runs[i]["summary"]["attempts"][:attempts] if runs[i] and runs[i].get("summary") else None
+            first = list(ei.values())[0] if ei else []
+            prefix = [{"index": a["index"], "radial_error_m": a["radial_error_m"],
+                       "terminal_error_m": a["terminal_error_m"], "success": a["success"],
+                       "aborted": a["aborted"]} for a in (full or [])]
+            mine = [{"index": e.get("index"), "radial_error_m": e.get("radial_error_m"),
+                     "terminal_error_m": e.get("terminal_error_m"), "success": bool(e.get("success")),
+                     "aborted": bool(e.get("aborted"))} for e in first]
+            item["identical"] = bool(ed) and ed == ei and len(first) == attempts
+            item["prefix_of_campaign_run"] = full is not None and prefix == mine
+            if not item["identical"]:
+                item["why"] = ("DDS and in-process docking events differ" if ed != ei else
+                               f"{len(first)} of {attempts} attempts flown")
+            if dd:
+                _drop_timeseries(dd)
+            if di:
+                _drop_timeseries(di)
+        report.append(item)
+        res = "identical" if item["identical"] else f"DIFFERENT ({item.get('why')})"
+        pre = item.get("prefix_of_campaign_run")
+        print(f"aar campaign: verify strategy {s}, {t}, seed {seed}: DDS vs in-process {res}, DDS {wd:.0f} s, "
+              f"in-process {wi:.0f} s wall" + ("" if pre is None else
+                                                f"; equal to the campaign run's first {attempts} attempts: "
+                                                f"{'yes' if pre else 'NO'}"), file=sys.stderr)
+    return report
+
+
+def run_campaign(build, campaign_file, out_dir, jobs, domain_base, run_one, in_process=None, seeds=None,
+                 attempts=None, verify=0, keep_timeseries=False):
+    """Returns the exit code: 0 all runs completed (and verified), 1 a run failed, 2 bad input.
+
+    in_process None: the campaign file's mode (default in-process); True / False force
+    in-process / DDS federations. seeds, attempts: override the campaign file's."""
+    try:
+        c = load_campaign(campaign_file)
+        if seeds is not None:
+            c["seed_list"] = list(range(1, int(seeds) + 1))
+        if attempts is not None and attempts < c["count_from_attempt"]:
+            raise ValueError(f"--attempts {attempts} is below count_from_attempt ({c['count_from_attempt']})")
+    except (ValueError, yaml.YAMLError) as e:
+        print(f"aar campaign: {e}", file=sys.stderr)
+        return 2
+    if in_process is None:
+        in_process = c["mode"] == "in-process"
+    jobs = max(1, int(jobs))
+    stamp = datetime.datetime.now().strftime("%Y%m%d-%H%M%S")
+    out = Path(out_dir) if out_dir else Path(__file__).resolve().parents[2] / "results" / f"campaign-{c['name']}-{stamp}"
+    (out / "scenarios").mkdir(parents=True, exist_ok=True)
+    try:
+        grid, files, docs = make_scenarios(build, c, out, attempts)
+    except federation.ScenarioInvalid as e:
+        print(f"aar campaign: the campaign's scenario is invalid: {e}", file=sys.stderr)
+        return 2
+    jobs = min(jobs, len(grid))
+    requested = [int(get_path(d, "receivers[0].guidance.attempts", 5)) for d in docs]
+    duration = get_path(docs[0], "run.duration_s")
+    mode_txt = "in-process (aar-federation, no DDS)" if in_process else "as DDS federations (separate processes)"
+    load0 = os.getloadavg()
     print(f"aar campaign '{c['name']}': {len(grid)} runs ({len(c['strategies'])} strategies x "
-          f"{len(c['turbulence'])} turbulence levels x {len(c['seed_list'])} seeds), {jobs} at once"
-          f"{' in-process (no DDS)' if in_process else ' as DDS federations'}; "
-          f"results in {out}", file=sys.stderr)
+          f"{len(c['turbulence'])} turbulence levels x {len(c['seed_list'])} seeds), {requested[0]} attempts per run "
+          f"({duration} s simulated), attempts >= {c['count_from_attempt']} counted; {jobs} at once {mode_txt}; "
+          f"load average {load0[0]:.1f}; results in {out}", file=sys.stderr)
 
     free_domains = list(range(domain_base, domain_base + jobs))
     lock = threading.Lock()
     done = []
+    ru0 = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.monotonic()
 
     def work(i):
         with lock:
             dom = free_domains.pop()
+        r0 = time.monotonic()
+        why = None
         try:
             code, run_dir, summary = run_one(build, files[i], out / "runs" / files[i].stem, domain=dom, quiet=True,
                                              plots=False, in_process=in_process)
+        except Exception as e:  # a launcher error fails this run, not the campaign
+            code, run_dir, summary, why = 1, None, None, f"launcher error: {e!r}"
         finally:
             with lock:
                 free_domains.append(dom)
+        wall = time.monotonic() - r0
+        if code == 0 and run_dir and not keep_timeseries:
+            _drop_timeseries(run_dir)
+        if code != 0 and why is None:
+            f = (summary or {}).get("failure") or {}
+            why = f"{f.get('participant')} exited {f.get('exit_code')}: {f.get('reason')}" if f else f"exit {code}"
         with lock:
             done.append(i)
             n = len(done)
             el = time.monotonic() - t0
             eta = el / n * (len(grid) - n)
             s, t, seed = grid[i]
+            natt = len((summary or {}).get("attempts") or [])
             msg = (f"[{n}/{len(grid)}] strategy {s}, {t}, seed {seed}: "
-                   f"{'ok' if code == 0 else 'FAILED (exit %s)' % code}; elapsed {el:.0f} s, "
-                   f"about {eta:.0f} s left")
+                   + (f"ok, {natt}/{requested[i]} attempts" if code == 0 else f"FAILED ({why})")
+                   + f", {wall:.0f} s; elapsed {el:.0f} s, about {eta:.0f} s left")
             print(msg, file=sys.stderr)
-        return i, code, summary
+        return i, code, summary, wall, why, run_dir
 
     runs = [None] * len(grid)
-    failures = 0
+    failed = []
     with cf.ThreadPoolExecutor(max_workers=jobs) as ex:
-        for i, code, summary in ex.map(work, range(len(grid))):
+        for i, code, summary, wall, why, run_dir in ex.map(work, range(len(grid))):
             s, t, seed = grid[i]
-            runs[i] = {"strategy": s, "turbulence": t, "seed": seed, "exit_code": code, "summary": summary}
-            failures += code != 0
+            runs[i] = {"strategy": s, "turbulence": t, "seed": seed, "mode": "in-process" if in_process else "dds",
+                       "exit_code": code, "attempts_requested": requested[i], "wall_s": wall,
+                       "run_dir": str(run_dir) if run_dir else None, "failure": why, "summary": summary}
+            if code != 0:
+                failed.append(runs[i])
     wall = time.monotonic() - t0
+    load1 = os.getloadavg()
+    ru1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    # Every process the runs started (and the scenario checks), user + system.
+    cpu_total = (ru1.ru_utime - ru0.ru_utime) + (ru1.ru_stime - ru0.ru_stime)
 
     cells = []
     curves = {}
     for s in c["strategies"]:
         for t in c["turbulence"]:
-            n = k = 0
+            n = k = aborted = not_reached = runs_ok = runs_failed = 0
             per_attempt = {}
             for r in runs:
-                if r["strategy"] != s or r["turbulence"] != t or not r["summary"] or r["exit_code"] != 0:
+                if r["strategy"] != s or r["turbulence"] != t:
                     continue
-                for a in r["summary"]["attempts"]:
+                if not r["summary"] or r["exit_code"] != 0:
+                    runs_failed += 1
+                    continue
+                runs_ok += 1
+                atts = r["summary"]["attempts"]
+                not_reached += max(0, r["attempts_requested"] - len(atts))
+                for a in atts:
                     per_attempt.setdefault(a["index"], []).append(a["radial_error_m"])
                     if a["index"] >= c["count_from_attempt"]:
                         n += 1
                         k += bool(a["success"]) and not a["aborted"]
+                        aborted += bool(a["aborted"])
             lo, hi = results.wilson(k, n)
             cells.append({"strategy": s, "turbulence": t, "attempts_counted": n, "successes": k,
-                          "success_rate": (k / n) if n else None, "ci95": [lo, hi]})
+                          "aborted_counted_as_failures": aborted, "success_rate": (k / n) if n else None,
+                          "ci95": [lo, hi], "runs_completed": runs_ok, "runs_failed": runs_failed,
+                          "attempts_not_reached": not_reached,
+                          "short": n < int(c["min_counted_attempts"])})
             curves[(s, t)] = {i: sum(v) / len(v) for i, v in sorted(per_attempt.items())}
+
+    verified = verify_dds(build, c, out, grid, docs, runs, int(verify or 0), jobs, domain_base, run_one)
+    total_wall = time.monotonic() - t0
+    n_att = sum(len((r["summary"] or {}).get("attempts") or []) for r in runs if r["exit_code"] == 0)
+    counted = [x["attempts_counted"] for x in cells]
     doc = {"campaign": c["name"], "count_from_attempt": c["count_from_attempt"],
            "mode": "in-process" if in_process else "federations on separate DDS domains",
+           "mix": {"in_process_runs": len(grid) if in_process else 0, "dds_runs": 0 if in_process else len(grid),
+                   "jobs": jobs, "verify_dds_runs": len(verified)},
+           "seeds": c["seed_list"], "attempts_per_run": requested[0], "duration_s": duration,
            "success_definition": "Delta R(T) < R_C for attempts with index >= count_from_attempt; aborted = failure",
-           "wall_s": wall, "runs_per_minute": len(grid) / wall * 60.0, "cells": cells, "runs": runs}
+           "wall_s": wall, "wall_with_verification_s": total_wall, "runs_per_minute": len(grid) / wall * 60.0,
+           "attempts_per_minute": n_att / wall * 60.0, "cpu_s": cpu_total, "cores": os.cpu_count(),
+           "load_average_start": list(load0), "load_average_end": list(load1),
+           "runs_failed": len(failed), "cells": cells, "verify_dds": verified, "runs": runs}
     (out / "campaign.json").write_text(json.dumps(doc, indent=1) + "\n")
     with open(out / "success_rates.csv", "w", newline="") as f:
         w = csv.writer(f)
-        w.writerow(["strategy", "turbulence", "attempts_counted", "successes", "success_rate", "ci95_low", "ci95_high"])
+        w.writerow(["strategy", "turbulence", "attempts_counted", "successes", "success_rate", "ci95_low",
+                    "ci95_high", "aborted", "runs_completed", "runs_failed", "attempts_not_reached"])
         for cell in cells:
             w.writerow([cell["strategy"], cell["turbulence"], cell["attempts_counted"], cell["successes"],
                         "" if cell["success_rate"] is None else f"{cell['success_rate']:.4f}",
-                        f"{cell['ci95'][0]:.4f}", f"{cell['ci95'][1]:.4f}"])
+                        f"{cell['ci95'][0]:.4f}", f"{cell['ci95'][1]:.4f}", cell["aborted_counted_as_failures"],
+                        cell["runs_completed"], cell["runs_failed"], cell["attempts_not_reached"]])
     table = format_table(c, cells)
-    (out / "success_rates.txt").write_text(table + "\n")
+    mix = (f"mix: {len(grid)} runs {mode_txt}, {jobs} at once"
+           + (f"; {len(verified)} short run(s) also as DDS federations for verification" if verified else ""))
+    footer = (f"{mix}\n{len(grid)} runs x {requested[0]} attempts ({duration} s simulated each): {n_att} attempts, "
+              f"{sum(counted)} counted ({min(counted)}-{max(counted)} per cell) in {wall:.0f} s wall "
+              f"({doc['runs_per_minute']:.2f} runs/min, {doc['attempts_per_minute']:.0f} attempts/min); "
+              f"CPU {cpu_total:.0f} s ({cpu_total / max(1, n_att):.2f} s per attempt); {os.cpu_count()} cores, load average {load0[0]:.1f} at start, "
+              f"{load1[0]:.1f} at end")
+    (out / "success_rates.txt").write_text(table + "\n" + footer + "\n")
     print(table, file=sys.stderr)
+    print(footer, file=sys.stderr)
     try:
         plot_curves(out, c, curves)
     except Exception as e:
         print(f"aar campaign: plot failed: {e}", file=sys.stderr)
-    print(f"aar campaign: {len(grid)} runs in {wall:.0f} s ({doc['runs_per_minute']:.1f} runs/min), "
-          f"{failures} failed; {out}", file=sys.stderr)
-    return 0 if failures == 0 else 1
+    for r in failed:
+        print(f"aar campaign: FAILED run strategy {r['strategy']}, {r['turbulence']}, seed {r['seed']}: "
+              f"{r['failure']} (run folder {r['run_dir']}); its attempts are not counted", file=sys.stderr)
+    for cell in cells:
+        if cell["attempts_not_reached"]:
+            print(f"aar campaign: strategy {cell['strategy']}, {cell['turbulence']}: "
+                  f"{cell['attempts_not_reached']} attempt(s) not reached before the runs ended (not counted; "
+                  f"raise tail_s)", file=sys.stderr)
+        if cell["short"]:
+            print(f"aar campaign: strategy {cell['strategy']}, {cell['turbulence']}: only "
+                  f"{cell['attempts_counted']} counted attempts (min_counted_attempts "
+                  f"{c['min_counted_attempts']})", file=sys.stderr)
+    bad_verify = [v for v in verified if not v["identical"] or v.get("prefix_of_campaign_run") is False]
+    print(f"aar campaign: {len(grid)} runs in {wall:.0f} s ({doc['runs_per_minute']:.2f} runs/min), "
+          f"{len(failed)} failed" + (f"; verification {len(verified) - len(bad_verify)}/{len(verified)} identical"
+                                     if verified else "") + f"; {out}", file=sys.stderr)
+    return 0 if not failed and not bad_verify else 1
 
 
 def format_table(c, cells):
     lines = [f"Docking success rate (attempts >= {c['count_from_attempt']} counted; 95 % Wilson interval)",
              "strategy | " + " | ".join(f"{t:^24}" for t in c["turbulence"])]
+    notes = False
     for s in c["strategies"]:
         row = []
         for t in c["turbulence"]:
             cell = next(x for x in cells if x["strategy"] == s and x["turbulence"] == t)
+            mark = "!" if (cell["runs_failed"] or cell["attempts_not_reached"] or cell["short"]) else " "
+            notes |= mark == "!"
             if cell["attempts_counted"]:
                 row.append(f"{100 * cell['success_rate']:5.1f}% [{100 * cell['ci95'][0]:3.0f}-"
-                           f"{100 * cell['ci95'][1]:3.0f}] n={cell['attempts_counted']:<4}")
+                           f"{100 * cell['ci95'][1]:3.0f}] n={cell['attempts_counted']:<3}{mark}")
             else:
-                row.append(f"{'no attempts':^24}")
+                row.append(f"{'no attempts':^23}{mark}")
         lines.append(f"{s:>8} | " + " | ".join(row))
+    if notes:
+        lines.append("! a run failed, attempts were not reached, or fewer than min_counted_attempts (see below)")
     return "\n".join(lines)
 
 
