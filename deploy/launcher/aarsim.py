@@ -191,10 +191,18 @@ def main():
                    help="keep each run's per-step truth/history CSVs (deleted by default: ~20 MB per 1000 s)")
     k = sub.add_parser("check", help="validate a scenario")
     k.add_argument("scenario")
-    b = sub.add_parser("bench", help="benchmarks")
-    b.add_argument("what", choices=["lockstep", "scale"])
-    b.add_argument("--steps", type=int, default=3000)
-    b.add_argument("--duration", type=float, default=10.0, help="scale: simulated seconds per run")
+    b = sub.add_parser("bench", help="benchmarks (deploy/launcher/BENCH.md)")
+    b.add_argument("what", choices=["lockstep", "federation", "campaign", "scaling", "scale", "soak"])
+    b.add_argument("--repeats", type=int, help="runs per figure, medians printed (default 3; campaign 2)")
+    b.add_argument("--steps", type=int, help="lockstep: steps per run (3000); soak: steps (1000000)")
+    b.add_argument("--duration", type=float,
+                   help="scaling: simulated s per run (10); federation: override the scenario's duration")
+    b.add_argument("--window", type=int,
+                   help="run.window_steps of the window-mode figures (lockstep, federation: 8; soak: 1; 1: none)")
+    b.add_argument("--secure", action="store_true", help="lockstep: plain vs DDS Security")
+    b.add_argument("--seeds", type=int, default=2, help="campaign: seeds (runs) per measured campaign")
+    b.add_argument("--jobs", type=int, help="campaign: runs at once (default: cores)")
+    b.add_argument("--in-process", action="store_true", help="soak: one aar-federation process")
     p = sub.add_parser("replay", help="publish recorded topics (MCAP) into a federation next to live services")
     p.add_argument("file")
     p.add_argument("--topics", help="comma-separated topics to replay (default: inputs of --replace)")
@@ -233,9 +241,16 @@ def main():
                                        keep_timeseries=a.keep_timeseries))
     if a.cmd == "bench":
         import bench
-        if a.what == "scale":
-            sys.exit(bench.scale(a.build, a.duration, run_one))
-        sys.exit(bench.lockstep(a.build, a.steps))
+        rep = a.repeats
+        if a.what in ("scale", "scaling"):
+            sys.exit(bench.scale(a.build, a.duration or 10.0, run_one, repeats=rep or 3))
+        if a.what == "federation":
+            sys.exit(bench.federation_bench(a.build, rep or 3, a.duration, 8 if a.window is None else a.window))
+        if a.what == "campaign":
+            sys.exit(bench.campaign_bench(a.build, run_one, rep or 2, a.seeds, a.jobs))
+        if a.what == "soak":
+            sys.exit(bench.soak(a.build, a.steps or 1_000_000, a.in_process, a.window))
+        sys.exit(bench.lockstep(a.build, a.steps or 3000, a.secure, rep or 3, 8 if a.window is None else a.window))
     if a.cmd == "replay":
         import replay
         sys.exit(replay.run(a.build, a.file, a.topics, a.replace, a.out, a.domain, run_one))

@@ -1,66 +1,240 @@
-"""`deploy/aar bench lockstep`: barrier cost per step, in one run.
+"""`deploy/aar bench [lockstep|federation|campaign|scaling|soak]`: the benchmarks of issue 10.
 
-For 1, 3 and 5 participant processes it measures, one after the other on this machine:
-  threads   the same barrier between threads of one process (floor of any barrier)
-  dds-bare  a bare Fast DDS barrier (grant topic + keyed reply topic, WaitSets)
-  lockstep  aarsim's lockstep runtime: aar-time-master + N idle test participants
-            (Join/INIT/Tick/StepDone, stamps, liveliness, deadlines, re-grants)
-and prints median microseconds per step, steps per second and the ratio lockstep /
-dds-bare. Figures vary by about +-25 % with the machine's load: compare within a run.
+Every command prints the machine (date, cores, load average, commit) before and after,
+medians over --repeats runs, and the ratios the issue asks for; it exits non-zero with a
+message naming the failed runs, after printing whatever it did measure.
 
-`deploy/aar bench lockstep --secure`: the same lockstep plain and with DDS Security
-(material from deploy/security/make_certs.py), and the per-step overhead of security.
+  lockstep    barrier cost per step with 1, 3, 5 workers: threads of one process, a bare
+              Fast DDS barrier, aarsim's lockstep (aar-time-master + idle test
+              participants), and with run.window_steps (when the schema has it) the
+              same lockstep in window mode W; ratios lockstep / bare, W speed-up, W /
+              the UDP-socket floor of the issue. --secure: plain vs DDS Security.
+  federation  deploy/scenarios/default.yaml as separate processes (W = 1, and W when
+              available) and in-process: wall time, real-time factor, distributed /
+              in-process, and peak resident memory (VmHWM) of every process.
+  campaign    a short campaign (one Table 2 cell, a few seeds) as DDS federations and
+              in-process: runs/min, attempts/min, and the projected time of the default
+              Table 2 campaign and of the issue's target (>= 100 counted attempts/cell).
+  scaling     (alias scale) wall s per simulated s for 1, 2, 4, 8 receivers and the
+              growth relative to linear.
+  soak        a long run of the default federation (--steps, default 10^6) printing the
+              RSS of every process at every 10 % and the growth after warm-up.
+
+DDS domains: lockstep 200-208, federation 210, scaling 214-217, campaign 218-225,
+secure lockstep 226-231, soak 232 (the schema's maximum). Figures vary by about +-25 %
+with the load of this shared machine: compare within one run.
 """
+import datetime
+import inspect
+import json
+import math
 import os
 import re
+import statistics
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 from pathlib import Path
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+import federation  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[2]
+DEFAULT_SCENARIO = ROOT / "deploy" / "scenarios" / "default.yaml"
+TABLE2 = ROOT / "deploy" / "campaigns" / "table2.yaml"
+# Floors measured on this 2-core machine (issue 10), median us per step, 1 / 3 / 5 workers.
+FLOOR_THREADS = {1: 24, 3: 34, 5: 53}
+FLOOR_UDP = {1: 28, 3: 57, 5: 87}
+FLOOR_DDS = {1: 125, 3: 210, 5: 380}
+NAN = float("nan")
+
+
+# ---------------------------------------------------------------- common helpers
 
 def _bin(build, name):
     return str(Path(build) / "bin" / name)
 
 
+def machine_line():
+    try:
+        rev = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"], capture_output=True,
+                             text=True).stdout.strip()
+        dirty = subprocess.run(["git", "-C", str(ROOT), "status", "--porcelain", "--untracked-files=no"],
+                               capture_output=True, text=True).stdout.strip()
+        rev = rev + (" (+ uncommitted changes)" if dirty else "")
+    except OSError:
+        rev = "?"
+    la = os.getloadavg()
+    return (f"{datetime.datetime.now().strftime('%Y-%m-%d %H:%M:%S')}, {os.uname().nodename}, "
+            f"{os.cpu_count()} cores, load average {la[0]:.2f} {la[1]:.2f} {la[2]:.2f}, commit {rev}")
+
+
+def header(title):
+    print(f"== aar bench {title}")
+    print(f"machine: {machine_line()}")
+    sys.stdout.flush()
+
+
+def footer():
+    la = os.getloadavg()
+    print(f"load average at the end: {la[0]:.2f} {la[1]:.2f} {la[2]:.2f}")
+
+
+def finite(xs):
+    return [x for x in xs if x is not None and isinstance(x, (int, float)) and math.isfinite(x)]
+
+
+def med(xs):
+    xs = finite(xs)
+    return statistics.median(xs) if xs else NAN
+
+
+def spread(xs, f="{:.1f}"):
+    xs = finite(xs)
+    if not xs:
+        return "-"
+    return f.format(min(xs)) if len(xs) == 1 else f"{f.format(min(xs))}-{f.format(max(xs))}"
+
+
+def ratio(a, b):
+    return a / b if (math.isfinite(a) and math.isfinite(b) and b != 0) else NAN
+
+
+def note(msg):
+    print(f"aar bench: {msg}", file=sys.stderr)
+    sys.stderr.flush()
+
+
+def finish(what, failures, total):
+    footer()
+    if failures:
+        for f in failures:
+            print(f"aar bench {what}: FAILED: {f}", file=sys.stderr)
+        print(f"aar bench {what}: {len(failures)} of {total} runs failed (figures above are from the others)",
+              file=sys.stderr)
+        return 1
+    return 0
+
+
+_schema_cache = {}
+
+
+def schema_has(build, key):
+    """Whether this build's scenario schema declares `key` (e.g. run.window_steps)."""
+    if build not in _schema_cache:
+        try:
+            _schema_cache[build] = subprocess.run([_bin(build, "aar-scenario"), "--schema"], capture_output=True,
+                                                  text=True, timeout=60).stdout
+        except (OSError, subprocess.TimeoutExpired):
+            _schema_cache[build] = ""
+    return re.search(rf"(^|\W){re.escape(key)}(\W|$)", _schema_cache[build], re.M) is not None
+
+
+def _stop(procs):
+    for p in procs:
+        if p.poll() is None:
+            p.kill()
+    for p in procs:
+        try:
+            p.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            pass
+
+
+def _proc_status(pid):
+    """VmRSS and VmHWM (kB) of a live process, from /proc; None once it has exited."""
+    try:
+        text = Path(f"/proc/{pid}/status").read_text()
+    except OSError:
+        return None
+    out = {}
+    for k in ("VmRSS", "VmHWM"):
+        m = re.search(rf"^{k}:\s+(\d+) kB", text, re.M)
+        if m:
+            out[k] = int(m.group(1))
+    return out if "VmHWM" in out else None
+
+
+# ---------------------------------------------------------------- lockstep
+
 def _result(text, what):
     m = re.search(rf"RESULT {what} workers=\d+ median_us=([0-9.]+) p99_us=([0-9.]+)", text)
-    return (float(m.group(1)), float(m.group(2))) if m else (float("nan"), float("nan"))
+    return (float(m.group(1)), float(m.group(2))) if m else (NAN, NAN)
+
+
+def _lockstep_run(build, n, steps, domain, scen_dir, window=None, security_dir=None):
+    """One aarsim lockstep run: aar-time-master + n idle test participants.
+
+    Returns {median_us, p99_us, mean_us (wall / steps), ok, why}."""
+    tag = f"{'secure' if security_dir else 'plain'}-w{window or 1}"
+    scen = Path(scen_dir) / f"bench-{n}-{tag}.yaml"
+    parts = "".join(f"  - {{name: w{i + 1}, role: test, test: {{mode: idle}}}}\n" for i in range(n))
+    sec = f"security: {{enabled: true, dir: {security_dir}}}\n" if security_dir else ""
+    win = f", window_steps: {window}" if window else ""
+    scen.write_text(f"name: bench\nrun: {{dt_s: 0.01, duration_s: {steps / 100.0}, domain: {domain}, "
+                    f"progress_interval_s: 1000{win}}}\n{sec}participants:\n{parts}")
+    res = {"median_us": NAN, "p99_us": NAN, "mean_us": NAN, "ok": False, "why": ""}
+    ps = []
+    try:
+        for i in range(n):
+            ps.append(subprocess.Popen([_bin(build, "aar-test-participant"), "--scenario", str(scen), "--name",
+                                        f"w{i + 1}", "--quiet"], stdout=subprocess.DEVNULL,
+                                       stderr=subprocess.DEVNULL))
+            # Fast DDS 2.9: a secure handshake sometimes never completes when participants
+            # start in the same instant (deploy/security/README.md); start them apart.
+            time.sleep(0.3 if security_dir else 0.0)
+        try:
+            m = subprocess.run([_bin(build, "aar-time-master"), "--scenario", str(scen)], capture_output=True,
+                               text=True, timeout=max(600, steps * 0.05))
+        except subprocess.TimeoutExpired:
+            res["why"] = f"lockstep {n} workers W={window or 1}: time master timed out"
+            return res
+        codes = []
+        for p in ps:
+            try:
+                codes.append(p.wait(timeout=30))
+            except subprocess.TimeoutExpired:
+                codes.append("hung")
+        out = m.stdout + m.stderr
+        mm = re.search(r"step times: median ([0-9.]+) us, p99 ([0-9.]+) us", out)
+        ss = federation.SUMMARY_RE.search(out)
+        if mm:
+            res["median_us"], res["p99_us"] = float(mm.group(1)), float(mm.group(2))
+        if ss and float(ss.group(3)) > 0:
+            res["mean_us"] = float(ss.group(3)) / int(ss.group(1)) * 1e6
+        if m.returncode != 0 or any(c != 0 for c in codes) or not mm:
+            last = [ln for ln in out.splitlines() if ln.strip()][-1:] or ["(no output)"]
+            res["why"] = (f"lockstep {n} workers W={window or 1}: master exit {m.returncode}, participants "
+                          f"{codes}; master said: {last[0][-200:]}")
+            return res
+        res["ok"] = True
+        return res
+    finally:
+        _stop(ps)
 
 
 def _lockstep_once(build, n, steps, domain, security_dir=None, scen_dir=None):
-    """Median and p99 step time of one aarsim lockstep run with n idle test participants."""
-    scen = Path(scen_dir) / f"bench-{n}-{'secure' if security_dir else 'plain'}.yaml"
-    parts = "".join(f"  - {{name: w{i + 1}, role: test, test: {{mode: idle}}}}\n" for i in range(n))
-    sec = f"security: {{enabled: true, dir: {security_dir}}}\n" if security_dir else ""
-    scen.write_text(f"name: bench\nrun: {{dt_s: 0.01, duration_s: {steps / 100.0}, domain: {domain}, "
-                    f"progress_interval_s: 1000}}\n{sec}participants:\n{parts}")
-    ps = []
-    for i in range(n):
-        ps.append(subprocess.Popen([_bin(build, "aar-test-participant"), "--scenario", str(scen), "--name",
-                                    f"w{i + 1}", "--quiet"]))
-        # Fast DDS 2.9: a secure handshake sometimes never completes when participants
-        # start in the same instant (deploy/security/README.md); start them apart.
-        time.sleep(0.3 if security_dir else 0.0)
-    m = subprocess.run([_bin(build, "aar-time-master"), "--scenario", str(scen)], capture_output=True,
-                       text=True, timeout=600)
-    for p in ps:
-        p.wait(timeout=30)
-    mm = re.search(r"step times: median ([0-9.]+) us, p99 ([0-9.]+) us", m.stdout + m.stderr)
-    return (float(mm.group(1)), float(mm.group(2))) if mm else (float("nan"), float("nan"))
+    """Median and p99 step time of one aarsim lockstep run (NaN when it failed)."""
+    r = _lockstep_run(build, n, steps, domain, scen_dir, None, security_dir)
+    if not r["ok"]:
+        note(r["why"])
+    return r["median_us"], r["p99_us"]
 
 
 def lockstep_secure(build, steps):
     """Secure vs plain aarsim lockstep with the same idle participants (per-step cost of
     DDS Security: authenticated, access-controlled, AES-GCM encrypted Tick/StepDone)."""
+    header("lockstep --secure")
     rows = []
     with tempfile.TemporaryDirectory() as d:
         for k, n in enumerate((1, 3, 5)):
             material = Path(d) / f"certs-{n}"
             plain = _lockstep_once(build, n, steps, 226 + 2 * k, None, d)
             r = subprocess.run([sys.executable, str(Path(__file__).resolve().parents[1] / "security" / "make_certs.py"),
-                                str(material), "--scenario", str(Path(d) / f"bench-{n}-plain.yaml"), "--build",
+                                str(material), "--scenario", str(Path(d) / f"bench-{n}-plain-w1.yaml"), "--build",
                                 str(build)], capture_output=True, text=True)
             if r.returncode != 0:
                 print(r.stderr, file=sys.stderr)
@@ -71,53 +245,411 @@ def lockstep_secure(build, steps):
     print(f"{'workers':>7} | {'plain lockstep':>16} | {'secure lockstep':>16} | {'overhead/step':>13} | secure/plain")
     for n, p, s in rows:
         print(f"{n:>7} | {p[0]:7.1f} ({p[1]:6.1f}) | {s[0]:7.1f} ({s[1]:6.1f}) | {s[0] - p[0]:10.1f} us | "
-              f"{s[0] / p[0]:.2f}")
-    return 0
+              f"{ratio(s[0], p[0]):.2f}")
+    bad = [f"{n} workers" for n, p, s in rows if not (math.isfinite(p[0]) and math.isfinite(s[0]))]
+    return finish("lockstep --secure", [f"run with {b} gave no figure" for b in bad], 2 * len(rows))
 
 
-def lockstep(build, steps, secure=False):
+def lockstep(build, steps, secure=False, repeats=3, window=8):
     if secure:
         return lockstep_secure(build, steps)
-    rows = []
-    domain = 200
-    for n in (1, 3, 5):
-        out = subprocess.run([_bin(build, "aar-bench-barrier"), "threads", str(n), str(steps)],
-                             capture_output=True, text=True).stdout
-        thr = _result(out, "threads")
+    header("lockstep")
+    use_w = window if (window and window > 1 and schema_has(build, "run.window_steps")) else None
+    if window and window > 1 and not use_w:
+        note("run.window_steps is not in this build's schema: window mode not measured")
+    counts = (1, 3, 5)
+    thr = {n: [] for n in counts}
+    bare = {n: [] for n in counts}
+    lock = {n: [] for n in counts}
+    win = {n: [] for n in counts}
+    failures, total = [], 0
+    with tempfile.TemporaryDirectory() as d:
+        for rep in range(repeats):
+            for k, n in enumerate(counts):
+                total += 1
+                r = subprocess.run([_bin(build, "aar-bench-barrier"), "threads", str(n), str(steps)],
+                                   capture_output=True, text=True, timeout=600)
+                t = _result(r.stdout, "threads")
+                if r.returncode != 0 or not math.isfinite(t[0]):
+                    failures.append(f"threads barrier, {n} workers, repeat {rep + 1}: exit {r.returncode}")
+                thr[n].append(t)
 
-        domain += 1
-        workers = [subprocess.Popen([_bin(build, "aar-bench-barrier"), "dds-worker", str(i + 1), str(domain)])
-                   for i in range(n)]
-        out = subprocess.run([_bin(build, "aar-bench-barrier"), "dds-master", str(n), str(steps), str(domain)],
-                             capture_output=True, text=True, timeout=600).stdout
-        for w in workers:
-            w.wait(timeout=30)
-        bare = _result(out, "dds-bare")
+                total += 1
+                dom = 200 + 3 * k
+                workers = [subprocess.Popen([_bin(build, "aar-bench-barrier"), "dds-worker", str(i + 1), str(dom)],
+                                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+                           for i in range(n)]
+                try:
+                    r = subprocess.run([_bin(build, "aar-bench-barrier"), "dds-master", str(n), str(steps), str(dom)],
+                                       capture_output=True, text=True, timeout=max(600, steps * 0.05))
+                    codes = []
+                    for w in workers:
+                        try:
+                            codes.append(w.wait(timeout=30))
+                        except subprocess.TimeoutExpired:
+                            codes.append("hung")
+                    b = _result(r.stdout, "dds-bare")
+                    if r.returncode != 0 or any(c != 0 for c in codes) or not math.isfinite(b[0]):
+                        failures.append(f"bare Fast DDS barrier, {n} workers, repeat {rep + 1}: master exit "
+                                        f"{r.returncode}, workers {codes}")
+                except subprocess.TimeoutExpired:
+                    b = (NAN, NAN)
+                    failures.append(f"bare Fast DDS barrier, {n} workers, repeat {rep + 1}: timed out")
+                finally:
+                    _stop(workers)
+                bare[n].append(b)
 
-        domain += 1
-        with tempfile.TemporaryDirectory() as d:
-            scen = Path(d) / "bench.yaml"
-            parts = "".join(f"  - {{name: w{i + 1}, role: test, test: {{mode: idle}}}}\n" for i in range(n))
-            scen.write_text(f"name: bench\nrun: {{dt_s: 0.01, duration_s: {steps / 100.0}, domain: {domain}, "
-                            f"progress_interval_s: 1000}}\nparticipants:\n{parts}")
-            ps = [subprocess.Popen([_bin(build, "aar-test-participant"), "--scenario", str(scen), "--name",
-                                    f"w{i + 1}", "--quiet"]) for i in range(n)]
-            m = subprocess.run([_bin(build, "aar-time-master"), "--scenario", str(scen)], capture_output=True,
-                               text=True, timeout=600)
-            for p in ps:
-                p.wait(timeout=30)
-            mm = re.search(r"step times: median ([0-9.]+) us, p99 ([0-9.]+) us", m.stdout + m.stderr)
-            lock = (float(mm.group(1)), float(mm.group(2))) if mm else (float("nan"), float("nan"))
-        rows.append((n, thr, bare, lock))
+                total += 1
+                res = _lockstep_run(build, n, steps, dom + 1, d)
+                if not res["ok"]:
+                    failures.append(f"{res['why']} (repeat {rep + 1})")
+                lock[n].append(res)
+                if use_w:
+                    total += 1
+                    res = _lockstep_run(build, n, steps, dom + 2, d, window=use_w)
+                    if not res["ok"]:
+                        failures.append(f"{res['why']} (repeat {rep + 1})")
+                    win[n].append(res)
+                note(f"repeat {rep + 1}/{repeats}, {n} workers: threads {t[0]:.0f}, bare {b[0]:.0f}, lockstep "
+                     f"{lock[n][-1]['median_us']:.0f}" + (f", W={use_w} {win[n][-1]['median_us']:.0f}" if use_w else "")
+                     + " us/step (median)")
 
-    print(f"lockstep barrier, {steps} steps each, median (p99) microseconds per step; steps/s from the median")
-    print(f"{'workers':>7} | {'threads':>16} | {'Fast DDS bare':>16} | {'aarsim lockstep':>16} | "
-          f"{'steps/s':>8} | lockstep/bare")
-    for n, thr, bare, lock in rows:
-        print(f"{n:>7} | {thr[0]:7.1f} ({thr[1]:6.1f}) | {bare[0]:7.1f} ({bare[1]:6.1f}) | "
-              f"{lock[0]:7.1f} ({lock[1]:6.1f}) | {1e6 / lock[0]:8.0f} | {lock[0] / bare[0]:.2f}")
-    return 0
+    print(f"lockstep barrier, {steps} steps per run, {repeats} repeat(s); median over repeats of each run's "
+          f"median (p99) microseconds per step")
+    print(f"{'workers':>7} | {'threads':>15} | {'Fast DDS bare':>15} | {'aarsim lockstep':>15} | {'steps/s':>7} | "
+          f"{'lockstep/bare':>13} | {'per repeat':>11} | target <= 1.2")
+    for n in counts:
+        tm, tp = med([x[0] for x in thr[n]]), med([x[1] for x in thr[n]])
+        bm, bp = med([x[0] for x in bare[n]]), med([x[1] for x in bare[n]])
+        lm, lp = med([x["median_us"] for x in lock[n]]), med([x["p99_us"] for x in lock[n]])
+        per = [ratio(x["median_us"], y[0]) for x, y in zip(lock[n], bare[n])]
+        rr = ratio(lm, bm)
+        print(f"{n:>7} | {tm:6.1f} ({tp:6.1f}) | {bm:6.1f} ({bp:6.1f}) | {lm:6.1f} ({lp:6.1f}) | "
+              f"{1e6 / lm if lm else NAN:7.0f} | {rr:13.2f} | {spread(per, '{:.2f}'):>11} | "
+              f"{'met' if rr <= 1.2 else 'NOT met' if math.isfinite(rr) else '-'}")
+    print(f"issue floors (us/step): threads {FLOOR_THREADS}, UDP sockets {FLOOR_UDP}, bare Fast DDS {FLOOR_DDS}")
+    if use_w:
+        print(f"\nwindow mode, run.window_steps = {use_w} vs strict lockstep (W = 1), same repeats; mean us/step = "
+              f"master's wall / steps (throughput), median = the master's per-step median")
+        print(f"{'workers':>7} | {'W=1 mean':>8} | {'W=1 median':>10} | {f'W={use_w} mean':>8} | "
+              f"{f'W={use_w} median':>10} | {'speed-up':>8} | {'UDP floor':>9} | {f'W={use_w}/UDP':>9} | "
+              f"target: speed-up >= 2, W/UDP <= 2")
+        for n in counts:
+            m1, d1 = med([x["mean_us"] for x in lock[n]]), med([x["median_us"] for x in lock[n]])
+            mw, dw = med([x["mean_us"] for x in win[n]]), med([x["median_us"] for x in win[n]])
+            su, fl = ratio(m1, mw), ratio(mw, FLOOR_UDP[n])
+            verdict = ("-" if not (math.isfinite(su) and math.isfinite(fl)) else
+                       f"speed-up {'met' if su >= 2 else 'NOT met'}, floor {'met' if fl <= 2 else 'NOT met'}")
+            print(f"{n:>7} | {m1:8.1f} | {d1:10.1f} | {mw:8.1f} | {dw:10.1f} | {su:8.2f} | {FLOOR_UDP[n]:9d} | "
+                  f"{fl:9.2f} | {verdict}")
+    return finish("lockstep", failures, total)
 
+
+# ---------------------------------------------------------------- one federation, measured
+
+class _Sampler(threading.Thread):
+    """Polls /proc/PID/status of every process of a running federation.
+
+    Peak resident memory is VmHWM as last read before the process exits (polled every
+    `interval` s). Not ru_maxrss from wait4: a child forked from this Python process
+    starts with the launcher's own high-water mark (Linux carries it across exec), so it
+    would report at least the launcher's RSS. With `marks` (fractions of the run) it also
+    keeps a sample of every process's VmRSS whenever the master's progress passes one."""
+
+    def __init__(self, fed, interval=0.1, marks=()):
+        super().__init__(daemon=True)
+        self.fed, self.interval = fed, interval
+        self.hwm = {}
+        self.marks = list(marks)
+        self.samples = []      # (mark, t_sim, {name: VmRSS kB})
+        self.latest = None     # (t_sim, {name: VmRSS kB}) while every process was alive
+        self.t_sim, self.total = 0.0, NAN
+        self._stop_ev = threading.Event()
+        self._console, self._pos, self._buf = None, 0, ""
+
+    def _progress(self):
+        if self._console is None:
+            names = [n for n, (p, e) in self.fed.procs.items() if e["role"] == "time_master"]
+            if not names:
+                return
+            self._console = self.fed.run_dir / f"{names[0]}.console"
+        try:
+            with open(self._console) as f:
+                f.seek(self._pos)
+                chunk = f.read()
+                self._pos = f.tell()
+        except OSError:
+            return
+        self._buf += chunk
+        lines = self._buf.split("\n")
+        self._buf = lines[-1]
+        for line in lines[:-1]:
+            m = federation.PROGRESS_RE.search(line)
+            if m:
+                self.t_sim, self.total = float(m.group(1)), float(m.group(2))
+
+    def poll(self):
+        snap = {}
+        for name, (p, e) in list(self.fed.procs.items()):
+            st = _proc_status(p.pid)
+            if st:
+                self.hwm[name] = max(self.hwm.get(name, 0), st["VmHWM"])
+                snap[name] = st.get("VmRSS", 0)
+        if self.marks:
+            self._progress()
+            if len(snap) == len(self.fed.procs):
+                self.latest = (self.t_sim, snap)
+                frac = self.t_sim / self.total if self.total > 0 else 0.0
+                while self.marks and frac >= self.marks[0] - 1e-9:
+                    self.samples.append((self.marks.pop(0), self.t_sim, snap))
+
+    def run(self):
+        while not self._stop_ev.is_set():
+            self.poll()
+            self._stop_ev.wait(self.interval)
+
+    def stop(self):
+        self._stop_ev.set()
+        self.join(timeout=5)
+
+
+def run_measured(build, scenario, run_dir, domain=None, in_process=False, interval=0.1, marks=()):
+    """One federation through federation.Federation (the class `deploy/aar run` uses),
+    with a /proc sampler. Returns a dict: ok, why, wall_s (start to every process reaped),
+    master_wall_s, sim_s, steps, hwm_kb {process: kB}, samples, latest."""
+    run_dir = Path(run_dir)
+    run_dir.mkdir(parents=True, exist_ok=True)
+    res = {"ok": False, "why": "", "wall_s": NAN, "master_wall_s": NAN, "sim_s": NAN, "steps": 0, "hwm_kb": {},
+           "samples": [], "latest": None}
+    try:
+        info = federation.check_scenario(build, scenario, effective=run_dir / "scenario.yaml")
+    except federation.ScenarioInvalid as e:
+        res["why"] = f"scenario {scenario} refused: {e}"
+        return res
+    fed = federation.Federation(build, run_dir / "scenario.yaml", run_dir, info, domain=domain,
+                                show_progress=False, in_process=in_process)
+    sampler = _Sampler(fed, interval, marks)
+    try:
+        fed.start()
+        sampler.start()
+        codes = fed.wait()
+    except BaseException:
+        fed.kill()
+        raise
+    finally:
+        if sampler.is_alive():
+            sampler.stop()
+    ms = fed.master_summary or {}
+    res.update(wall_s=fed.wall, master_wall_s=ms.get("wall_s", NAN), sim_s=ms.get("sim_time_s", NAN),
+               steps=ms.get("steps", 0), hwm_kb=dict(sampler.hwm), samples=sampler.samples, latest=sampler.latest)
+    failure = fed.first_failure(codes)
+    if failure or not ms:
+        name, code, why = failure or ("time master", codes, "no summary line")
+        f, tail = fed.log_tail(name) if failure else (None, [])
+        res["why"] = (f"{'in-process' if in_process else 'distributed'} run in {run_dir}: {name} exited {code}: "
+                      f"{why}" + (f"; last line of {f}: {tail[-1][-200:]}" if tail else ""))
+        return res
+    res["ok"] = True
+    return res
+
+
+def _scenario_with(src, dst, run=None, mutate=None):
+    import yaml
+    doc = yaml.safe_load(Path(src).read_text()) or {}
+    doc.setdefault("run", {})
+    doc["run"].update(run or {})
+    if mutate:
+        mutate(doc)
+    Path(dst).write_text(yaml.safe_dump(doc, sort_keys=False))
+    return dst
+
+
+# ---------------------------------------------------------------- federation
+
+def federation_bench(build, repeats=3, duration=None, window=8, scenario=DEFAULT_SCENARIO):
+    header("federation")
+    use_w = window if (window and window > 1 and schema_has(build, "run.window_steps")) else None
+    if window and window > 1 and not use_w:
+        note("run.window_steps is not in this build's schema: window mode not measured")
+    modes = [("distributed W=1", False, None), ("in-process", True, None)]
+    if use_w:
+        modes.append((f"distributed W={use_w}", False, use_w))
+    runs = {m[0]: [] for m in modes}
+    failures, total = [], 0
+    with tempfile.TemporaryDirectory() as d:
+        scen = {}
+        for label, inproc, w in modes:
+            extra = {}
+            if duration:
+                extra["duration_s"] = float(duration)
+            if w:
+                extra["window_steps"] = int(w)
+            scen[label] = _scenario_with(scenario, Path(d) / f"{label.replace(' ', '-').replace('=', '')}.yaml",
+                                         extra)
+        for rep in range(repeats):
+            for label, inproc, w in modes:
+                total += 1
+                r = run_measured(build, scen[label], Path(d) / f"run-{rep}-{label.replace(' ', '-')}",
+                                 domain=None if inproc else 210, in_process=inproc)
+                runs[label].append(r)
+                if not r["ok"]:
+                    failures.append(f"{label}, repeat {rep + 1}: {r['why']}")
+                note(f"repeat {rep + 1}/{repeats}, {label}: {'ok' if r['ok'] else 'FAILED'}, wall {r['wall_s']:.1f} s "
+                     f"for {r['sim_s']:.0f} s simulated")
+
+    ok = {k: [r for r in v if r["ok"]] for k, v in runs.items()}
+    sim = med([r["sim_s"] for v in ok.values() for r in v])
+    print(f"federation: {scenario.name if hasattr(scenario, 'name') else scenario}"
+          f"{f', duration {duration} s' if duration else ''}, {sim:.0f} s simulated at dt 0.01 s, {repeats} repeat(s) "
+          f"per mode, median; wall = start of the processes to the last one reaped (launcher), master = the "
+          f"master's own run loop")
+    print(f"{'mode':>16} | {'ok':>5} | {'wall s':>7} | {'range':>11} | {'master s':>8} | {'x real time':>11} | "
+          f"{'ms/step':>7} | vs in-process")
+    inproc_wall = med([r["wall_s"] for r in ok["in-process"]])
+    for label, _, _ in modes:
+        v = ok[label]
+        wall = med([r["wall_s"] for r in v])
+        mwall = med([r["master_wall_s"] for r in v])
+        steps = med([r["steps"] for r in v])
+        print(f"{label:>16} | {len(v)}/{len(runs[label])} | {wall:7.2f} | {spread([r['wall_s'] for r in v]):>11} | "
+              f"{mwall:8.2f} | {ratio(sim, wall):11.1f} | {ratio(mwall * 1e3, steps):7.3f} | "
+              f"{ratio(wall, inproc_wall):.2f}")
+    for label, inproc, _ in modes:
+        if inproc:
+            continue
+        wall = med([r["wall_s"] for r in ok[label]])
+        rtf, rr = ratio(sim, wall), ratio(wall, inproc_wall)
+        print(f"targets, {label}: x{rtf:.1f} real time (target >= 50: {'met' if rtf >= 50 else 'NOT met'}), "
+              f"{rr:.2f} x in-process (target <= 2: {'met' if rr <= 2 else 'NOT met'})")
+
+    print("\npeak resident memory (VmHWM, MB; median over repeats; /proc polled every 0.1 s until exit)")
+    names = []
+    for label, inproc, _ in modes:
+        for r in ok[label]:
+            for n in r["hwm_kb"]:
+                if n not in names:
+                    names.append(n)
+    cols = [m[0] for m in modes]
+    print(f"{'process':>16} | " + " | ".join(f"{c:>16}" for c in cols))
+    for n in names:
+        cells = []
+        for c in cols:
+            vals = [r["hwm_kb"][n] / 1024 for r in ok[c] if n in r["hwm_kb"]]
+            cells.append(f"{med(vals):16.1f}" if vals else f"{'':>16}")
+        print(f"{n:>16} | " + " | ".join(cells))
+    sums = [f"{med([sum(r['hwm_kb'].values()) / 1024 for r in ok[c]]):16.1f}" for c in cols]
+    print(f"{'whole federation':>16} | " + " | ".join(sums))
+    return finish("federation", failures, total)
+
+
+# ---------------------------------------------------------------- campaign
+
+def _call_run_campaign(run_campaign, build, cfile, out, jobs, domain_base, run_one, in_process):
+    """campaign.run_campaign as in git (build, campaign_file, out_dir, jobs, domain_base,
+    run_one, in_process=False); by keyword where the signature has the names, so that
+    parameters added later keep their defaults."""
+    want = {"build": build, "campaign_file": cfile, "out_dir": out, "jobs": jobs, "domain_base": domain_base,
+            "run_one": run_one, "in_process": in_process}
+    try:
+        params = inspect.signature(run_campaign).parameters
+    except (TypeError, ValueError):
+        params = {}
+    if all(k in params for k in want):
+        return run_campaign(**want)
+    return run_campaign(build, cfile, out, jobs, domain_base, run_one, in_process)
+
+
+def campaign_bench(build, run_one, repeats=2, seeds=2, jobs=None, strategy=2, turbulence="light",
+                   campaign_file=TABLE2):
+    import contextlib
+    import yaml
+    import campaign
+    header("campaign")
+    jobs = jobs or max(1, os.cpu_count() or 2)
+    try:
+        full = campaign.load_campaign(campaign_file)
+    except (ValueError, OSError, yaml.YAMLError) as e:
+        print(f"aar bench campaign: {e}", file=sys.stderr)
+        return 2
+    full_runs = len(full["strategies"]) * len(full["turbulence"]) * len(full["seed_list"])
+    count_from = int(full.get("count_from_attempt", 4))
+    modes = [("DDS federations", False), ("in-process", True)]
+    meas = {m[0]: [] for m in modes}
+    failures, total = [], 0
+    with tempfile.TemporaryDirectory() as d:
+        # The default campaign with fewer runs: the same keys (whatever campaign.py grows),
+        # one cell, `seeds` seeds; base made absolute.
+        doc = yaml.safe_load(Path(campaign_file).read_text()) or {}
+        doc.update(name="bench-campaign", strategies=[strategy], turbulence=[turbulence], seeds=int(seeds),
+                   base=str(full["base_path"]))
+        cfile = Path(d) / "bench-campaign.yaml"
+        cfile.write_text(yaml.safe_dump(doc, sort_keys=False))
+        for rep in range(repeats):
+            for label, inproc in modes:
+                total += 1
+                out = Path(d) / f"out-{rep}-{'inproc' if inproc else 'dds'}"
+                log = Path(d) / f"log-{rep}-{inproc}.txt"
+                t0 = time.monotonic()
+                with open(log, "w") as lf, contextlib.redirect_stderr(lf):
+                    try:
+                        code = _call_run_campaign(campaign.run_campaign, build, str(cfile), str(out), jobs, 218,
+                                                  run_one, inproc)
+                    except Exception as e:  # its failure is a benchmark failure, not a crash
+                        print(f"run_campaign raised {e!r}", file=lf)
+                        code = 1
+                wall = time.monotonic() - t0
+                nruns = natt = ncount = 0
+                mode = label
+                try:
+                    cj = json.loads((out / "campaign.json").read_text())
+                    mode = cj.get("mode", label)
+                    for r in cj.get("runs", []):
+                        if not r or r.get("exit_code") != 0 or not r.get("summary"):
+                            continue
+                        nruns += 1
+                        atts = r["summary"].get("attempts") or []
+                        natt += len(atts)
+                        ncount += sum(1 for a in atts if a.get("index", 0) >= count_from)
+                except (OSError, ValueError):
+                    pass
+                meas[label].append({"wall": wall, "runs": nruns, "attempts": natt, "counted": ncount,
+                                    "ok": code == 0, "mode": mode})
+                if code != 0:
+                    tail = log.read_text(errors="replace").strip().splitlines()[-3:]
+                    failures.append(f"{label} campaign, repeat {rep + 1}: exit {code}: " + " / ".join(tail))
+                note(f"repeat {rep + 1}/{repeats}, {label}: {nruns} runs, {natt} attempts in {wall:.0f} s"
+                     f"{'' if code == 0 else f' (exit {code})'}")
+
+    print(f"campaign: {Path(campaign_file).name} reduced to strategy {strategy}, {turbulence} turbulence, "
+          f"{seeds} seed(s) ({seeds} runs per campaign), {jobs} at once, {repeats} repeat(s); median")
+    print(f"{'mode':>16} | {'ok':>5} | {'wall s':>7} | {'runs/min':>8} | {'attempts/min':>12} | "
+          f"{'counted/run':>11} | {f'{full_runs} runs (table2)':>17} | target runs (>= 100 counted/cell)")
+    best = None
+    for label, _ in modes:
+        v = meas[label]
+        good = [x for x in v if x["ok"] and x["runs"] > 0]
+        rpm = med([x["runs"] / x["wall"] * 60 for x in good])
+        apm = med([x["attempts"] / x["wall"] * 60 for x in good])
+        cpr = med([x["counted"] / x["runs"] for x in good])
+        ncell = len(full["strategies"]) * len(full["turbulence"])
+        target_runs = ncell * math.ceil(100 / cpr) if cpr and math.isfinite(cpr) and cpr > 0 else None
+        proj = ratio(full_runs, rpm)
+        projt = ratio(target_runs, rpm) if target_runs else NAN
+        print(f"{label:>16} | {len(good)}/{len(v)} | {med([x['wall'] for x in good]):7.1f} | {rpm:8.2f} | "
+              f"{apm:12.1f} | {cpr:11.1f} | {proj:13.1f} min | "
+              + (f"{target_runs} runs: {projt:.1f} min (target <= 10: {'met' if projt <= 10 else 'NOT met'})"
+                 if target_runs else "-"))
+        if math.isfinite(rpm) and (best is None or rpm > best[1]):
+            best = (label, rpm)
+        if good and good[0]["mode"] != label:
+            print(f"{'':>16}   (campaign.json mode: {good[0]['mode']})")
+    if best:
+        print(f"fastest here: {best[0]} ({best[1]:.2f} runs/min). Projection = runs / measured runs per minute "
+              f"of this one cell ({turbulence}, strategy {strategy}); other cells' runs may cost more or less.")
+    return finish("campaign", failures, total)
+
+
+# ---------------------------------------------------------------- scaling
 
 def scale_scenario(n, duration_s, domain):
     """n reduced receivers on one tanker with n hoses 5 m apart sideways (y = -2.5 (n-1)
@@ -136,49 +668,135 @@ def scale_scenario(n, duration_s, domain):
             + "receivers:\n" + "".join(receivers))
 
 
-def scale(build, duration_s, run_one, counts=(1, 2, 4, 8)):
-    """`deploy/aar bench scale`: wall time per simulated second for 1, 2, 4, 8 receivers.
+def scale(build, duration_s, run_one, counts=(1, 2, 4, 8), repeats=3):
+    """`deploy/aar bench scaling` (alias scale): wall time per simulated second for 1, 2,
+    4, 8 receivers, medians over repeats, and the growth relative to linear.
 
     One federation per count (3 + 3n processes), run one after the other, each on its
-    own DDS domain (226-229); the CPU columns say where the time goes."""
-    import json
-    rows = []
+    own DDS domain (214-217); the CPU columns say where the time goes."""
+    header("scaling")
+    per = {n: [] for n in counts}
+    failures, total = [], 0
     with tempfile.TemporaryDirectory() as d:
-        for i, n in enumerate(counts):
-            scen = Path(d) / f"scale-{n}.yaml"
-            scen.write_text(scale_scenario(n, duration_s, 226 + i % 4))
-            code, run_dir, summary = run_one(build, scen, Path(d) / f"run-{n}", quiet=True, plots=False)
-            run = (summary or {}).get("run") or {}
-            cpu = {}
-            try:
-                cpu = json.loads((Path(run_dir) / "cpu_seconds.json").read_text())
-            except (OSError, TypeError, ValueError):
-                pass
-            sim = run.get("sim_time_s") or float("nan")
-            procs = 3 + 3 * n  # master, atmosphere, tanker, n x (receiver, sensor, guidance)
-            chain = sum(v for k, v in cpu.items() if k.split("-")[0] in ("receiver", "sensor", "guidance")) / n
-            rows.append((n, code, procs, run.get("wall_s", float("nan")) / sim, sum(cpu.values()) / sim,
-                         cpu.get("tanker", float("nan")) / sim, cpu.get("atmosphere", float("nan")) / sim,
-                         chain / sim, run.get("steps_per_s", float("nan"))))
-    print(f"scale: n reduced receivers (n hoses on one tanker), {duration_s} s simulated, dt 0.01 s, one run each, "
-          f"{os.cpu_count()} cores")
+        for rep in range(repeats):
+            for i, n in enumerate(counts):
+                total += 1
+                scen = Path(d) / f"scale-{n}.yaml"
+                scen.write_text(scale_scenario(n, duration_s, 214 + i % 4))
+                code, run_dir, summary = run_one(build, scen, Path(d) / f"run-{rep}-{n}", quiet=True, plots=False)
+                run = (summary or {}).get("run") or {}
+                cpu = {}
+                try:
+                    cpu = json.loads((Path(run_dir) / "cpu_seconds.json").read_text())
+                except (OSError, TypeError, ValueError):
+                    pass
+                cpu = {k: v for k, v in cpu.items() if k != "time-master"}  # master not counted
+                sim = run.get("sim_time_s") or NAN
+                chain = sum(v for k, v in cpu.items() if k.split("-")[0] in ("receiver", "sensor", "guidance")) / n
+                ok = code == 0 and math.isfinite(sim)
+                if not ok:
+                    failures.append(f"{n} receivers, repeat {rep + 1}: exit {code} (run folder {run_dir})")
+                per[n].append({"ok": ok, "wall": run.get("wall_s", NAN) / sim, "cpu": sum(cpu.values()) / sim,
+                               "tanker": cpu.get("tanker", NAN) / sim, "atmo": cpu.get("atmosphere", NAN) / sim,
+                               "chain": chain / sim, "sps": run.get("steps_per_s", NAN)})
+                note(f"repeat {rep + 1}/{repeats}, {n} receivers: {'ok' if ok else f'exit {code}'}, "
+                     f"{per[n][-1]['wall']:.3f} wall s / sim s")
+    print(f"scaling: n reduced receivers (n hoses on one tanker), {duration_s} s simulated, dt 0.01 s, "
+          f"{repeats} repeat(s), median")
     print("CPU columns: CPU seconds per simulated second (master not counted); chain: one receiver's "
-          "receiver + sensor + guidance")
-    print(f"{'receivers':>9} | {'processes':>9} | {'wall s / sim s':>14} | {'CPU total':>9} | "
-          f"{'tanker':>6} | {'atmosphere':>10} | {'chain':>6} | {'steps/s':>7} | result")
-    for n, code, procs, wall, cpu, tank, atmo, chain, sps in rows:
-        print(f"{n:>9} | {procs:>9} | {wall:14.3f} | {cpu:9.3f} | {tank:6.3f} | {atmo:10.3f} | {chain:6.3f} | "
-              f"{sps:7.0f} | {'ok' if code == 0 else f'exit {code}'}")
-    return 0 if all(r[1] == 0 for r in rows) else 1
+          "receiver + sensor + guidance; vs linear: (t_n / t_1) / n, <= 1 is linear or better")
+    print(f"{'receivers':>9} | {'processes':>9} | {'ok':>5} | {'wall s / sim s':>14} | {'range':>11} | "
+          f"{'vs linear':>9} | {'CPU total':>9} | {'tanker':>6} | {'atmosphere':>10} | {'chain':>6} | {'steps/s':>7}")
+    t1 = med([x["wall"] for x in per[counts[0]] if x["ok"]])
+    for n in counts:
+        v = [x for x in per[n] if x["ok"]]
+        w = med([x["wall"] for x in v])
+        print(f"{n:>9} | {3 + 3 * n:>9} | {len(v)}/{len(per[n])} | {w:14.3f} | "
+              f"{spread([x['wall'] for x in v], '{:.3f}'):>11} | {ratio(ratio(w, t1), n / counts[0]):9.2f} | "
+              f"{med([x['cpu'] for x in v]):9.3f} | {med([x['tanker'] for x in v]):6.3f} | "
+              f"{med([x['atmo'] for x in v]):10.3f} | {med([x['chain'] for x in v]):6.3f} | "
+              f"{med([x['sps'] for x in v]):7.0f}")
+    tn = med([x["wall"] for x in per[counts[-1]] if x["ok"]])
+    g = ratio(ratio(tn, t1), counts[-1] / counts[0])
+    if math.isfinite(g):
+        print(f"growth {counts[0]} -> {counts[-1]} receivers: x{ratio(tn, t1):.2f} for x{counts[-1] / counts[0]:.0f} "
+              f"receivers = {g:.2f} x linear (target <= 1: {'met' if g <= 1 else 'NOT met'})")
+    return finish("scaling", failures, total)
+
+
+# ---------------------------------------------------------------- soak
+
+def soak(build, steps=1_000_000, in_process=False, window=None, scenario=DEFAULT_SCENARIO):
+    """The default federation flown for `steps` steps (dt 0.01 s), with the guidance's
+    attempts stretched over the run (one cycle of 50 s each), RSS of every process at
+    every 10 % of the run; the growth is taken from the 10 % sample (after warm-up) to
+    the last sample before the end."""
+    header("soak")
+    dt = 0.01
+    dur = steps * dt
+    attempts = max(1, min(10000, int((dur - 20.0) // 50.0)))
+    use_w = window if (window and window > 1 and schema_has(build, "run.window_steps")) else None
+    if window and window > 1 and not use_w:
+        note("run.window_steps is not in this build's schema: soak runs W = 1")
+
+    def longer(doc):
+        for r in doc.get("receivers") or []:
+            r.setdefault("guidance", {})["attempts"] = attempts
+
+    run = {"dt_s": dt, "duration_s": dur}
+    if use_w:
+        run["window_steps"] = use_w
+    marks = [i / 10 for i in range(1, 10)]
+    with tempfile.TemporaryDirectory() as d:
+        scen = _scenario_with(scenario, Path(d) / "soak.yaml", run, longer)
+        note(f"soak: {steps} steps ({dur:.0f} s simulated), {attempts} docking attempts, "
+             f"{'in-process' if in_process else 'separate processes'}{f', W={use_w}' if use_w else ''}; "
+             f"RSS sampled at every 10 %")
+        r = run_measured(build, scen, Path(d) / "run", domain=None if in_process else 232, in_process=in_process,
+                         interval=0.5, marks=marks)
+    samples = list(r["samples"])
+    if r["latest"] and (not samples or r["latest"][0] > samples[-1][1]):
+        samples.append(("end", r["latest"][0], r["latest"][1]))
+    print(f"soak: {Path(scenario).name}, {steps} steps of {dt} s ({dur:.0f} s simulated), {attempts} attempts, "
+          f"{'in-process' if in_process else 'separate processes'}{f', W={use_w}' if use_w else ''}; "
+          f"wall {r['wall_s']:.0f} s; RSS (VmRSS) in MB")
+    names = list(samples[0][2].keys()) if samples else list(r["hwm_kb"].keys())
+    print(f"{'at':>5} | {'t sim s':>8} | " + " | ".join(f"{n[:12]:>12}" for n in names) + f" | {'total':>8}")
+    for mark, t, snap in samples:
+        lab = mark if isinstance(mark, str) else f"{100 * mark:.0f}%"
+        print(f"{lab:>5} | {t:8.0f} | " + " | ".join(f"{snap.get(n, 0) / 1024:12.1f}" for n in names)
+              + f" | {sum(snap.values()) / 1024:8.1f}")
+    print(f"{'peak':>5} | {'':>8} | " + " | ".join(f"{r['hwm_kb'].get(n, 0) / 1024:12.1f}" for n in names)
+          + f" | {sum(r['hwm_kb'].values()) / 1024:8.1f}   (VmHWM)")
+    failures = [] if r["ok"] else [r["why"]]
+    if len(samples) >= 2:
+        first, last = samples[0], samples[-1]
+        grow = {n: last[2].get(n, 0) - first[2].get(n, 0) for n in names}
+        tot0 = sum(first[2].values())
+        tot = sum(grow.values())
+        worst = max(names, key=lambda n: grow[n])
+        pct = lambda g, base: 100.0 * g / base if base else NAN  # noqa: E731
+        print("growth after warm-up (" + f"{first[1]:.0f} s -> {last[1]:.0f} s simulated): "
+              + ", ".join(f"{n} {grow[n]:+d} kB ({pct(grow[n], first[2].get(n, 0)):+.1f} %)" for n in names))
+        flat = abs(tot) <= max(1024, 0.01 * tot0)
+        print(f"verdict: {'no growth' if flat else 'GROWTH'}: whole federation {tot:+d} kB ({pct(tot, tot0):+.2f} %) "
+              f"over {last[1] - first[1]:.0f} s simulated ({(last[1] - first[1]) / dt:.0f} steps); largest "
+              f"{worst} {grow[worst]:+d} kB (flat = |growth| <= max(1 MB, 1 %))")
+    else:
+        print("verdict: not enough samples (run too short or failed)")
+        if r["ok"]:
+            failures.append("fewer than two RSS samples: use more --steps")
+    return finish("soak", failures, 1)
 
 
 if __name__ == "__main__":
-    # `deploy/aar bench lockstep --secure` comes here directly (bench.py --build B lockstep --secure).
+    # `bench.py --build B lockstep [--secure]` (older deploy/aar sent --secure here directly).
     import argparse
     ap = argparse.ArgumentParser(prog="aar bench")
     ap.add_argument("--build", required=True)
     ap.add_argument("what", choices=["lockstep"])
     ap.add_argument("--steps", type=int, default=3000)
+    ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--secure", action="store_true", help="secure vs plain lockstep (DDS Security overhead)")
     a = ap.parse_args()
-    sys.exit(lockstep(a.build, a.steps, a.secure))
+    sys.exit(lockstep(a.build, a.steps, a.secure, a.repeats))
