@@ -202,6 +202,7 @@ def main():
     b.add_argument("--secure", action="store_true", help="lockstep: plain vs DDS Security")
     b.add_argument("--seeds", type=int, default=2, help="campaign: seeds (runs) per measured campaign")
     b.add_argument("--jobs", type=int, help="campaign: runs at once (default: cores)")
+    b.add_argument("--attempts", type=int, default=8, help="campaign: docking attempts per measured run")
     b.add_argument("--in-process", action="store_true", help="soak: one aar-federation process")
     p = sub.add_parser("replay", help="publish recorded topics (MCAP) into a federation next to live services")
     p.add_argument("file")
@@ -247,7 +248,7 @@ def main():
         if a.what == "federation":
             sys.exit(bench.federation_bench(a.build, rep or 3, a.duration, 8 if a.window is None else a.window))
         if a.what == "campaign":
-            sys.exit(bench.campaign_bench(a.build, run_one, rep or 2, a.seeds, a.jobs))
+            sys.exit(bench.campaign_bench(a.build, run_one, rep or 2, a.seeds, a.jobs, attempts=a.attempts))
         if a.what == "soak":
             sys.exit(bench.soak(a.build, a.steps or 1_000_000, a.in_process, a.window))
         sys.exit(bench.lockstep(a.build, a.steps or 3000, a.secure, rep or 3, 8 if a.window is None else a.window))

@@ -511,7 +511,7 @@ def federation_bench(build, repeats=3, duration=None, window=8, scenario=DEFAULT
         wall = med([r["wall_s"] for r in v])
         mwall = med([r["master_wall_s"] for r in v])
         steps = med([r["steps"] for r in v])
-        print(f"{label:>16} | {len(v)}/{len(runs[label])} | {wall:7.2f} | {spread([r['wall_s'] for r in v]):>11} | "
+        print(f"{label:>16} | {f'{len(v)}/{len(runs[label])}':>5} | {wall:7.2f} | {spread([r['wall_s'] for r in v]):>11} | "
               f"{mwall:8.2f} | {ratio(sim, wall):11.1f} | {ratio(mwall * 1e3, steps):7.3f} | "
               f"{ratio(wall, inproc_wall):.2f}")
     for label, inproc, _ in modes:
@@ -559,8 +559,25 @@ def _call_run_campaign(run_campaign, build, cfile, out, jobs, domain_base, run_o
     return run_campaign(build, cfile, out, jobs, domain_base, run_one, in_process)
 
 
+def _campaign_sim_total(campaign, build, c, tmp):
+    """(total simulated s of every run of campaign c, how it was found)."""
+    try:  # the campaign's own scenario generation (durations derived from attempts)
+        (Path(tmp) / "scenarios").mkdir(parents=True, exist_ok=True)
+        grid, files, docs = campaign.make_scenarios(build, c, Path(tmp))
+        return sum(float(d["run"]["duration_s"]) for d in docs), "the campaign's own scenarios"
+    except Exception as e:  # campaign.py without make_scenarios: the base scenario's duration
+        note(f"campaign.make_scenarios unusable ({e!r}): projecting with the base scenario's duration")
+        import yaml
+        base = yaml.safe_load(Path(c["base_path"]).read_text()) or {}
+        n = len(c["strategies"]) * len(c["turbulence"]) * len(c["seed_list"])
+        return n * float((base.get("run") or {}).get("duration_s", 300)), "the base scenario's duration"
+
+
 def campaign_bench(build, run_one, repeats=2, seeds=2, jobs=None, strategy=2, turbulence="light",
-                   campaign_file=TABLE2):
+                   campaign_file=TABLE2, attempts=8):
+    """A subset of the default campaign (one cell, `seeds` runs of `attempts` attempts)
+    as DDS federations and in-process; the default campaign's time is projected from the
+    simulated seconds per wall second measured (its runs are longer, same models)."""
     import contextlib
     import yaml
     import campaign
@@ -572,16 +589,26 @@ def campaign_bench(build, run_one, repeats=2, seeds=2, jobs=None, strategy=2, tu
         print(f"aar bench campaign: {e}", file=sys.stderr)
         return 2
     full_runs = len(full["strategies"]) * len(full["turbulence"]) * len(full["seed_list"])
+    ncell = len(full["strategies"]) * len(full["turbulence"])
     count_from = int(full.get("count_from_attempt", 4))
+    known = getattr(campaign, "KNOWN_KEYS", set())
     modes = [("DDS federations", False), ("in-process", True)]
     meas = {m[0]: [] for m in modes}
     failures, total = [], 0
     with tempfile.TemporaryDirectory() as d:
-        # The default campaign with fewer runs: the same keys (whatever campaign.py grows),
-        # one cell, `seeds` seeds; base made absolute.
+        full_sim, how = _campaign_sim_total(campaign, build, full, Path(d) / "full")
+        base = yaml.safe_load(Path(full["base_path"]).read_text()) or {}
+        full_att = full.get("attempts") or (((base.get("receivers") or [{}])[0].get("guidance") or {})
+                                            .get("attempts", 5))
+        # The default campaign with fewer, shorter runs: the same keys (whatever campaign.py
+        # grows), one cell, `seeds` seeds, `attempts` attempts; base made absolute.
         doc = yaml.safe_load(Path(campaign_file).read_text()) or {}
         doc.update(name="bench-campaign", strategies=[strategy], turbulence=[turbulence], seeds=int(seeds),
                    base=str(full["base_path"]))
+        if "attempts" in known:
+            doc["attempts"] = int(attempts)
+        if "min_counted_attempts" in doc:
+            doc["min_counted_attempts"] = 0
         cfile = Path(d) / "bench-campaign.yaml"
         cfile.write_text(yaml.safe_dump(doc, sort_keys=False))
         for rep in range(repeats):
@@ -599,6 +626,7 @@ def campaign_bench(build, run_one, repeats=2, seeds=2, jobs=None, strategy=2, tu
                         code = 1
                 wall = time.monotonic() - t0
                 nruns = natt = ncount = 0
+                sim = 0.0
                 mode = label
                 try:
                     cj = json.loads((out / "campaign.json").read_text())
@@ -610,42 +638,46 @@ def campaign_bench(build, run_one, repeats=2, seeds=2, jobs=None, strategy=2, tu
                         atts = r["summary"].get("attempts") or []
                         natt += len(atts)
                         ncount += sum(1 for a in atts if a.get("index", 0) >= count_from)
+                        sim += float((r["summary"].get("run") or {}).get("sim_time_s") or 0.0)
                 except (OSError, ValueError):
                     pass
-                meas[label].append({"wall": wall, "runs": nruns, "attempts": natt, "counted": ncount,
-                                    "ok": code == 0, "mode": mode})
-                if code != 0:
+                meas[label].append({"wall": wall, "runs": nruns, "attempts": natt, "counted": ncount, "sim": sim,
+                                    "ok": code == 0 and nruns > 0, "mode": mode})
+                if code != 0 or nruns == 0:
                     tail = log.read_text(errors="replace").strip().splitlines()[-3:]
-                    failures.append(f"{label} campaign, repeat {rep + 1}: exit {code}: " + " / ".join(tail))
-                note(f"repeat {rep + 1}/{repeats}, {label}: {nruns} runs, {natt} attempts in {wall:.0f} s"
-                     f"{'' if code == 0 else f' (exit {code})'}")
+                    failures.append(f"{label} campaign, repeat {rep + 1}: exit {code}, {nruns} runs: "
+                                    + " / ".join(tail))
+                note(f"repeat {rep + 1}/{repeats}, {label}: {nruns} runs, {natt} attempts, {sim:.0f} s simulated "
+                     f"in {wall:.0f} s{'' if code == 0 else f' (exit {code})'}")
 
+    full_counted = len(full["seed_list"]) * max(0, int(full_att) - count_from + 1)
     print(f"campaign: {Path(campaign_file).name} reduced to strategy {strategy}, {turbulence} turbulence, "
-          f"{seeds} seed(s) ({seeds} runs per campaign), {jobs} at once, {repeats} repeat(s); median")
+          f"{seeds} seed(s) x {attempts if 'attempts' in known else full_att} attempts, {jobs} at once, "
+          f"{repeats} repeat(s); median; wall includes the campaign's own set-up and reports")
+    print(f"projection for {Path(campaign_file).name} as it is: {full_runs} runs, {full_att} attempts each "
+          f"({full_counted} counted per cell, {ncell} cells), {full_sim:.0f} s simulated in all (from {how}), "
+          f"at the simulated seconds per wall second measured here")
     print(f"{'mode':>16} | {'ok':>5} | {'wall s':>7} | {'runs/min':>8} | {'attempts/min':>12} | "
-          f"{'counted/run':>11} | {f'{full_runs} runs (table2)':>17} | target runs (>= 100 counted/cell)")
+          f"{'sim s / wall s':>14} | {'table2 projected':>16} | target <= 10 min, >= 100 counted/cell")
     best = None
     for label, _ in modes:
         v = meas[label]
-        good = [x for x in v if x["ok"] and x["runs"] > 0]
+        good = [x for x in v if x["ok"]]
         rpm = med([x["runs"] / x["wall"] * 60 for x in good])
         apm = med([x["attempts"] / x["wall"] * 60 for x in good])
-        cpr = med([x["counted"] / x["runs"] for x in good])
-        ncell = len(full["strategies"]) * len(full["turbulence"])
-        target_runs = ncell * math.ceil(100 / cpr) if cpr and math.isfinite(cpr) and cpr > 0 else None
-        proj = ratio(full_runs, rpm)
-        projt = ratio(target_runs, rpm) if target_runs else NAN
-        print(f"{label:>16} | {len(good)}/{len(v)} | {med([x['wall'] for x in good]):7.1f} | {rpm:8.2f} | "
-              f"{apm:12.1f} | {cpr:11.1f} | {proj:13.1f} min | "
-              + (f"{target_runs} runs: {projt:.1f} min (target <= 10: {'met' if projt <= 10 else 'NOT met'})"
-                 if target_runs else "-"))
-        if math.isfinite(rpm) and (best is None or rpm > best[1]):
-            best = (label, rpm)
-        if good and good[0]["mode"] != label:
-            print(f"{'':>16}   (campaign.json mode: {good[0]['mode']})")
+        sps = med([x["sim"] / x["wall"] for x in good])
+        proj = ratio(full_sim, sps) / 60.0
+        verdict = "-" if not math.isfinite(proj) else (
+            f"{'met' if proj <= 10 and full_counted >= 100 else 'NOT met'}")
+        print(f"{label:>16} | {f'{len(good)}/{len(v)}':>5} | {med([x['wall'] for x in good]):7.1f} | {rpm:8.2f} | "
+              f"{apm:12.1f} | {sps:14.1f} | {proj:12.1f} min | {verdict}")
+        if math.isfinite(sps) and (best is None or sps > best[1]):
+            best = (label, sps, proj)
+        if good and (("in-process" in str(good[0]["mode"]).lower()) != (label == "in-process")):
+            print(f"{'':>16}   (but campaign.json says mode: {good[0]['mode']})")
     if best:
-        print(f"fastest here: {best[0]} ({best[1]:.2f} runs/min). Projection = runs / measured runs per minute "
-              f"of this one cell ({turbulence}, strategy {strategy}); other cells' runs may cost more or less.")
+        print(f"fastest here: {best[0]} ({best[2]:.1f} min projected). The projection scales this one cell's "
+              f"throughput; cells with more aborts or other strategies may cost a little more or less.")
     return finish("campaign", failures, total)
 
 
@@ -711,7 +743,7 @@ def scale(build, duration_s, run_one, counts=(1, 2, 4, 8), repeats=3):
     for n in counts:
         v = [x for x in per[n] if x["ok"]]
         w = med([x["wall"] for x in v])
-        print(f"{n:>9} | {3 + 3 * n:>9} | {len(v)}/{len(per[n])} | {w:14.3f} | "
+        print(f"{n:>9} | {3 + 3 * n:>9} | {f'{len(v)}/{len(per[n])}':>5} | {w:14.3f} | "
               f"{spread([x['wall'] for x in v], '{:.3f}'):>11} | {ratio(ratio(w, t1), n / counts[0]):9.2f} | "
               f"{med([x['cpu'] for x in v]):9.3f} | {med([x['tanker'] for x in v]):6.3f} | "
               f"{med([x['atmo'] for x in v]):10.3f} | {med([x['chain'] for x in v]):6.3f} | "
@@ -743,7 +775,7 @@ def soak(build, steps=1_000_000, in_process=False, window=None, scenario=DEFAULT
         for r in doc.get("receivers") or []:
             r.setdefault("guidance", {})["attempts"] = attempts
 
-    run = {"dt_s": dt, "duration_s": dur}
+    run = {"dt_s": dt, "duration_s": dur, "progress_interval_s": 0.25}
     if use_w:
         run["window_steps"] = use_w
     marks = [i / 10 for i in range(1, 10)]
