@@ -125,11 +125,18 @@ class RuntimeLoop {
 
     const double join_timeout = sc.get<double>("run.join_timeout_s") + 5.0;
     const double silence_limit = debug_ ? 1e9 : 3.0;
+    // Window mode (PROTOCOL.md): the master may let participants run up to W steps ahead
+    // of the slowest one, so samples up to done_step + W can legitimately arrive.
+    const int64_t window = sc.get<int>("run.window_steps");
+    const int64_t end = sc.end_step();
     auto last_tick = Clock::now();
     bool seen_tick = false;
     bool initialized = false;
     int64_t done_step = -1;   // stamp of our latest outputs
-    int64_t granted = -1;     // step currently granted
+    int64_t limit = -1;       // highest step granted so far (window end)
+    int64_t report_every = 1; // StepDone after every report_every-th step (1 in strict lockstep)
+    int64_t last_k = -1, last_limit = -1;  // the last RUN_STEP grant, to recognise duplicates
+    double wall_unreported = 0.0;
     auto waiting_since = Clock::now();
     bool warned_waiting = false;
     dds::ConditionSeq active;
@@ -140,10 +147,11 @@ class RuntimeLoop {
         try { node_.finish(ctx_, false); } catch (...) {}
         return exit_code::aborted;
       }
-      // While waiting for a grant, wake only for Tick samples (inputs that arrive meanwhile
-      // stay in the readers' histories and are drained below); while a granted step waits
-      // for its inputs, wake for those too. One wake-up per step instead of one per sample.
-      const bool need_inputs = granted >= 0 && granted == done_step;
+      // While no step can be taken, wake only for Tick samples (inputs that arrive
+      // meanwhile stay in the readers' histories and are drained below); while a granted
+      // step waits for its inputs, wake for those too. One wake-up per step instead of one
+      // per sample.
+      const bool need_inputs = initialized && done_step <= limit && done_step < end;
       (need_inputs ? rt_.waitset_ : rt_.tick_waitset_).wait(active, eprosima::fastrtps::Duration_t(0, 50'000'000));
 
       // 1. Step grants.
@@ -177,32 +185,38 @@ class RuntimeLoop {
             return exit_code::ok;
           case msg::RUN_INIT:
             if (!initialized) {
-              granted = -1;
               if (!do_step(-1)) return wait_for_abort(exit_code::failed);
               initialized = true;
               done_step = 0;
+              send_done(0, msg::DONE_OK, "", 0.0);
             } else if (done_step == 0) {
               send_done(0, msg::DONE_OK, "", 0.0);  // duplicate grant: answer again
             }
             break;
           case msg::RUN_STEP: {
             const int64_t k = tick.header().step();
+            const int64_t lim = std::max<int64_t>(k, tick.window_end());
             if (!initialized) {
               log.error("step {} granted before INIT reached this participant", k);
               return wait_for_abort(exit_code::failed);
             }
-            if (k + 1 == done_step) {
-              send_done(done_step, msg::DONE_OK, "", 0.0);  // duplicate grant
-            } else if (k == done_step) {
-              if (granted != k) {
-                granted = k;
-                waiting_since = Clock::now();
-                warned_waiting = false;
-              }
-            } else if (k > done_step) {
+            if (k > done_step) {
               log.error("step {} granted while this participant has only finished step {}", k, done_step - 1);
               return wait_for_abort(exit_code::failed);
             }
+            const bool duplicate = k == last_k && lim == last_limit;
+            last_k = k;
+            last_limit = lim;
+            if (lim > limit) {
+              if (done_step > limit) {  // we were held at the window's end
+                waiting_since = Clock::now();
+                warned_waiting = false;
+              }
+              limit = lim;
+              report_every = std::max<int64_t>(1, (lim - k + 1) / 2);
+            }
+            // A re-published grant: the master saw no progress; our report may be lost.
+            if (duplicate) send_done(done_step, msg::DONE_OK, "", 0.0);
             break;
           }
           default:
@@ -210,34 +224,45 @@ class RuntimeLoop {
         }
       }
 
-      // 2. Inputs.
-      // Others may already have finished the step this participant is about to be granted:
-      // samples up to stamp done_step + 1 are legitimate, later ones are from the future.
-      detail::StampPolicy policy{sc.run_id(), static_cast<uint32_t>(std::max<int64_t>(done_step, 0) + 1)};
-      std::vector<std::string> refusals;
-      for (auto& in : rt_.inputs_) in->drain(policy, refusals);
-      for (const auto& r : refusals) log.warn("refused input: {}", r);
-
-      // 3. Step when everything stamped k is here.
-      if (granted >= 0 && granted == done_step) {
+      // 2. Inputs, 3. steps: take every granted step whose inputs stamped k are all here.
+      while (true) {
+        // Samples up to stamp done_step + W are legitimate (another participant may be a
+        // whole window ahead); later ones are from the future.
+        detail::StampPolicy policy{sc.run_id(), static_cast<uint32_t>(std::max<int64_t>(done_step, 0) + window)};
+        std::vector<std::string> refusals;
+        for (auto& in : rt_.inputs_) in->drain(policy, refusals);
+        for (const auto& r : refusals) log.warn("refused input: {}", r);
+        if (!(initialized && done_step <= limit && done_step < end)) break;
+        const int64_t k = done_step;
         std::vector<std::string> missing;
         bool all = true;
         for (auto& in : rt_.inputs_) {
           std::vector<uint32_t> keys;
-          if (!in->complete(static_cast<uint32_t>(granted), &keys)) {
+          if (!in->complete(static_cast<uint32_t>(k), &keys)) {
             all = false;
             for (auto key : keys) missing.push_back(std::string(in->topic()) + " key " + std::to_string(key));
           }
         }
-        if (all) {
-          if (!do_step(granted)) return wait_for_abort(exit_code::failed);
-          for (auto& in : rt_.inputs_) in->prune(static_cast<uint32_t>(granted));
-          done_step = granted + 1;
-        } else if (!warned_waiting && Clock::now() - waiting_since > std::chrono::seconds(1)) {
-          std::string m;
-          for (auto& s : missing) m += (m.empty() ? "" : ", ") + s;
-          log.warn("step {}: still waiting for inputs stamped {}: {}", granted, granted, m);
-          warned_waiting = true;
+        if (!all) {
+          if (!warned_waiting && Clock::now() - waiting_since > std::chrono::seconds(1)) {
+            std::string m;
+            for (auto& s : missing) m += (m.empty() ? "" : ", ") + s;
+            log.warn("step {}: still waiting for inputs stamped {}: {}", k, k, m);
+            warned_waiting = true;
+          }
+          break;
+        }
+        if (!do_step(k)) return wait_for_abort(exit_code::failed);
+        for (auto& in : rt_.inputs_) in->prune(static_cast<uint32_t>(k));
+        done_step = k + 1;
+        wall_unreported += last_wall_;
+        waiting_since = Clock::now();
+        warned_waiting = false;
+        // Report every step in strict lockstep; in a window, every report_every steps, at
+        // the window's end (the master needs it to move the window) and at the run's end.
+        if (done_step > limit || done_step % report_every == 0 || done_step == end) {
+          send_done(done_step, msg::DONE_OK, "", wall_unreported);
+          wall_unreported = 0.0;
         }
       }
 
@@ -258,7 +283,8 @@ class RuntimeLoop {
   }
 
  private:
-  // k = -1: INIT (outputs stamped 0); else step k (outputs stamped k+1).
+  // k = -1: INIT (outputs stamped 0); else step k (outputs stamped k+1). Reports only
+  // errors (DONE_ERROR); the caller reports progress.
   bool do_step(int64_t k) {
     const Scenario& sc = rt_.scenario_;
     rt_.out_step_ = static_cast<uint32_t>(k + 1);
@@ -279,7 +305,7 @@ class RuntimeLoop {
       return false;
     }
     rt_.writing_allowed_ = false;
-    send_done(k + 1, msg::DONE_OK, "", std::chrono::duration<double>(Clock::now() - t0).count());
+    last_wall_ = std::chrono::duration<double>(Clock::now() - t0).count();
     return true;
   }
 
@@ -318,6 +344,7 @@ class RuntimeLoop {
   dds::DataReader* tick_reader_ = nullptr;
   dds::DataWriter* join_writer_ = nullptr;
   dds::DataWriter* done_writer_ = nullptr;
+  double last_wall_ = 0.0;  // [s] wall time of the last do_step
 };
 
 int Runtime::run(Node& node, bool debug) {

@@ -15,6 +15,9 @@ std::vector<Param> run_section() {
       {"run.join_timeout_s", T::Float, "30", 0.1, 3600, "s", "time the master waits for the roster to complete"},
       {"run.step_deadline_s", T::Float, "5", 0.01, 3600, "s", "a participant that takes longer for one step aborts the run"},
       {"run.regrant_s", T::Float, "0.1", 0.005, 10, "s", "re-publish the current grant after this long without progress"},
+      {"run.window_steps", T::Int, "1", 1, 16, "",
+       "steps a participant may run ahead of the slowest one (1: strict lockstep); results are the same "
+       "bits for every value (PROTOCOL.md, window mode)"},
       {"run.progress_interval_s", T::Float, "1", 0.05, 3600, "s", "wall time between progress lines of the master"},
       {"run.qos_profile", T::String, "local", 0, 0, "",
        "QoS/transport profile file deploy/qos/<name>.xml (local: shared memory + UDP; udp: UDP only; "

@@ -44,8 +44,15 @@ void TestParticipantNode::configure(NodeContext& ctx) {
   if (mode_ == "idle") return;  // barrier only: no data topics (benchmarks)
   in_ = &ctx.input<msg::TestSignal>();
   out_ = &ctx.output<msg::TestSignal>();
-  for (const auto& e : sc.roster())
-    if (e.role == "test" && e.index != me.index) in_->expect(e.index);
+  // Every other data-writing test participant (idle ones write nothing).
+  for (size_t i = 0; i < sc.node("participants").size(); ++i) {
+    const std::string b = "participants[" + std::to_string(i) + "]";
+    if (sc.get<std::string>(b + ".role") != "test") continue;
+    const auto& e = sc.participant(sc.get<std::string>(b + ".name"));
+    if (e.index == me.index) continue;
+    if (sc.has(b + ".test.mode") && sc.get<std::string>(b + ".test.mode") == "idle") continue;
+    in_->expect(e.index);
+  }
   if (!ctx.run_dir().empty()) trace_.open(ctx.run_dir() / (me.name + ".trace"));
 }
 

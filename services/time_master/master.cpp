@@ -4,6 +4,8 @@
 
 #include <unistd.h>
 
+#include <climits>
+#include <cstdint>
 #include <chrono>
 #include <csignal>
 #include <algorithm>
@@ -71,7 +73,7 @@ std::string TimeMaster::describe(const Peer& p) const {
   return s + ")";
 }
 
-void TimeMaster::publish(msg::RunState state, uint32_t step, const std::string& reason) {
+void TimeMaster::publish(msg::RunState state, uint32_t step, const std::string& reason, uint32_t window_end) {
   msg::Tick t;
   t.header().run_id(sc_.run_id());
   t.header().step(step);
@@ -80,6 +82,7 @@ void TimeMaster::publish(msg::RunState state, uint32_t step, const std::string& 
   t.end_step(sc_.end_step());
   t.dt(sc_.dt());
   t.reason(reason.substr(0, 255));
+  t.window_end(std::max(step, window_end));
   write_sample(tick_writer_, t);
   last_publish_ = Clock::now();
 }
@@ -229,52 +232,80 @@ int TimeMaster::run() {
   }
   log_->info("roster complete ({} participants) in {:.2f} s", peers_.size(), seconds_since(t_join));
 
-  // 2. INIT, then steps. A step k is complete when every participant reported outputs
-  // stamped k+1 (INIT: stamped 0).
+  // 2. INIT: every participant reports outputs stamped 0.
   auto t_run = Clock::now();
   auto last_progress = Clock::now();
-  for (int64_t k = -1; k < static_cast<int64_t>(end); ++k) {
-    current_step_ = static_cast<uint32_t>(std::max<int64_t>(k, 0));
-    g_max_stamp = k + 1;
-    if (k < 0)
+  g_max_stamp = 0;
+  publish(msg::RUN_INIT, 0, "");
+  auto t_init = Clock::now();
+  auto min_done = [&] {
+    int64_t m = INT64_MAX;
+    for (auto& [i, p] : peers_) m = std::min(m, p.done_step);
+    return m;
+  };
+  auto late = [&](int64_t below) {
+    std::string s;
+    for (auto& [i, p] : peers_)
+      if (p.done_step < below) s += (s.empty() ? "" : ", ") + describe(p);
+    return s;
+  };
+  while (min_done() < 0) {
+    std::string f = poll(0.02);
+    if (!f.empty()) return abort_run(f);
+    if (min_done() >= 0) break;
+    if (seconds_since(t_init) > deadline)
+      return abort_run("step 0 (INIT) missed its deadline of " + std::to_string(deadline) + " s: no answer from " +
+                       late(0) + " (hung, or waiting for an input that never came; see its log)");
+    if (seconds_since(last_publish_) > regrant) {
       publish(msg::RUN_INIT, 0, "");
-    else
-      publish(msg::RUN_STEP, static_cast<uint32_t>(k), "");
-    auto t_step = Clock::now();
-    const int64_t want = k + 1;
-    while (true) {
-      bool all = true;
-      for (auto& [i, p] : peers_) all &= p.done_step >= want;
-      if (all) break;
-      std::string f = poll(0.02);
-      if (!f.empty()) return abort_run(f);
-      all = true;
-      for (auto& [i, p] : peers_) all &= p.done_step >= want;
-      if (all) break;
-      if (seconds_since(t_step) > deadline) {
-        std::string late;
-        for (auto& [i, p] : peers_)
-          if (p.done_step < want) late += (late.empty() ? "" : ", ") + describe(p);
-        return abort_run("step " + std::to_string(std::max<int64_t>(k, 0)) + (k < 0 ? " (INIT)" : "") +
-                         " missed its deadline of " + std::to_string(deadline) + " s: no answer from " + late +
-                         " (hung, or waiting for an input that never came; see its log)");
-      }
-      if (seconds_since(last_publish_) > regrant) {
-        // Lost samples: re-publish the current grant (participants answer idempotently).
-        if (k < 0)
-          publish(msg::RUN_INIT, 0, "");
-        else
-          publish(msg::RUN_STEP, static_cast<uint32_t>(k), "");
-        ++regrants_;
-      }
+      ++regrants_;
     }
-    if (k >= 0) step_us_.push_back(static_cast<float>(seconds_since(t_step) * 1e6));
-    if (seconds_since(last_progress) >= progress_every) {
-      last_progress = Clock::now();
-      const double wall = seconds_since(t_run);
-      const double t_sim = (k + 1) * sc_.dt();
-      log_->info("progress: t = {:.2f} s of {:.2f} s, step {}/{}, {:.0f} steps/s, real-time factor {:.1f}", t_sim,
-                 end * sc_.dt(), k + 1, end, (k + 1) / wall, t_sim / wall);
+  }
+
+  // 3. Steps. Strict lockstep (W = 1): step k is granted once every participant reported
+  // outputs stamped k. Window mode (W > 1): the grant is "every step up to m + W - 1",
+  // m = the lowest stamp reported; it moves on whenever m does. A participant takes a
+  // granted step as soon as its inputs stamped k are all there (PROTOCOL.md).
+  const int64_t window = sc_.get<int>("run.window_steps");
+  int64_t done = 0;  // lowest stamp reported by every participant
+  auto t_progress = Clock::now();
+  auto grant = [&] {
+    current_step_ = static_cast<uint32_t>(done);
+    window_end_ = static_cast<uint32_t>(std::min<int64_t>(done + window - 1, static_cast<int64_t>(end) - 1));
+    g_max_stamp = static_cast<int64_t>(window_end_) + 1;
+    publish(msg::RUN_STEP, current_step_, "", window_end_);
+  };
+  if (end > 0) grant();
+  while (done < static_cast<int64_t>(end)) {
+    std::string f = poll(0.02);
+    if (!f.empty()) return abort_run(f);
+    const int64_t m = min_done();
+    for (auto& [i, p] : peers_) max_lead_ = std::max(max_lead_, p.done_step - m);
+    if (m > done) {
+      // Wall time per step, shared evenly by the steps the window moved on.
+      const float per_step = static_cast<float>(seconds_since(t_progress) * 1e6 / static_cast<double>(m - done));
+      for (int64_t j = done; j < m; ++j) step_us_.push_back(per_step);
+      t_progress = Clock::now();
+      done = m;
+      if (done < static_cast<int64_t>(end)) grant();
+      if (seconds_since(last_progress) >= progress_every) {
+        last_progress = Clock::now();
+        const double wall = seconds_since(t_run);
+        const double t_sim = done * sc_.dt();
+        log_->info("progress: t = {:.2f} s of {:.2f} s, step {}/{}, {:.0f} steps/s, real-time factor {:.1f}", t_sim,
+                   end * sc_.dt(), done, end, done / wall, t_sim / wall);
+      }
+      continue;
+    }
+    if (seconds_since(t_progress) > deadline) {
+      return abort_run("step " + std::to_string(done) + " missed its deadline of " + std::to_string(deadline) +
+                       " s: no answer from " + late(done + 1) +
+                       " (hung, or waiting for an input that never came; see its log)");
+    }
+    if (seconds_since(last_publish_) > regrant) {
+      // Lost samples: re-publish the current grant (participants answer idempotently).
+      publish(msg::RUN_STEP, current_step_, "", window_end_);
+      ++regrants_;
     }
   }
   const double wall = seconds_since(t_run);
@@ -283,6 +314,8 @@ int TimeMaster::run() {
   log_->info("summary: {} steps, simulated {:.3f} s, wall {:.3f} s, {:.1f} steps/s, real-time factor {:.2f}, "
              "{} re-grants",
              end, end * sc_.dt(), wall, end / wall, end * sc_.dt() / wall, regrants_);
+  log_->info("window: {} step(s); the fastest participant reported up to {} step(s) ahead of the slowest", window,
+             max_lead_);
   for (auto& [i, p] : peers_)
     log_->info("time in step functions: {:<14} {:8.1f} us per step on average", p.entry.name,
                p.wall_step_s / std::max<uint32_t>(end, 1) * 1e6);

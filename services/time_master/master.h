@@ -1,6 +1,7 @@
 #pragma once
-// The time master: waits for the scenario's roster, grants INIT and steps in strict
-// lockstep, and stops or aborts the run (DESIGN.md section 3).
+// The time master: waits for the scenario's roster, grants INIT and steps (strict
+// lockstep, or a window of run.window_steps steps), and stops or aborts the run
+// (DESIGN.md section 3; PROTOCOL.md).
 #include <spdlog/logger.h>
 
 #include <atomic>
@@ -39,7 +40,7 @@ class TimeMaster {
     bool finished = false;
   };
   std::string poll(double timeout_s);
-  void publish(msg::RunState state, uint32_t step, const std::string& reason);
+  void publish(msg::RunState state, uint32_t step, const std::string& reason, uint32_t window_end = 0);
   int abort_run(const std::string& reason);
   std::string describe(const Peer& p) const;
 
@@ -55,8 +56,10 @@ class TimeMaster {
   std::vector<std::pair<dds::DataReader*, dds::ReadCondition*>> read_conditions_;
   std::map<uint16_t, Peer> peers_;
   uint32_t current_step_ = 0;
+  uint32_t window_end_ = 0;  // highest step granted (RUN_STEP)
   bool stopping_ = false;
   uint64_t regrants_ = 0;
+  int64_t max_lead_ = 0;  // largest (reported stamp - lowest reported stamp) seen
   std::vector<float> step_us_;  // wall time per granted step
   std::chrono::steady_clock::time_point last_publish_;
 };

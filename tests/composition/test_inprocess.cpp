@@ -65,3 +65,30 @@ TEST(InProcess, PhysicsFederationMatchesTheDistributedRunBitForBit) {
     EXPECT_EQ(d, read_file(dir.path() / "inproc" / f)) << f << " differs between the federation and the composition";
   }
 }
+
+TEST(InProcess, WindowModeFederationMatchesTheCompositionBitForBit) {
+  TempDir dir("inproc-window");
+  // The physics federation of the test above with run.window_steps 8: participants run
+  // up to 8 steps ahead of the slowest; the results must not change by a bit.
+  auto scen = dir.write("s.yaml",
+                        "name: inproc-physics\nseed: 9\nrun: {dt_s: 0.01, duration_s: 12, domain: 122, "
+                        "window_steps: 8}\n"
+                        "atmosphere: {turbulence: {level: light}}\n"
+                        "receivers:\n  - {id: 1, drogue: 1, model: reduced, start_d_m: [-5, 0, 0],\n"
+                        "     guidance: {strategy: 2, attempts: 1, start_s: 1, observe_s: 2}}\n");
+  ASSERT_EQ(run_distributed(scen, dir.str() + "/dist",
+                            {"atmosphere", "aar-atmosphere", "tanker", "aar-tanker", "receiver-1", "aar-receiver",
+                             "sensor-1", "aar-sensor", "guidance-1", "aar-guidance"}),
+            0);
+  auto p = aar::test::spawn({bin("aar-federation"), "--scenario", scen, "--run-dir", dir.str() + "/inproc"},
+                            dir.str() + "/inproc.out");
+  ASSERT_EQ(p.wait(120), 0) << p.output();
+  for (const char* f : {"truth-1.csv", "history-1.csv"}) {
+    auto d = read_file(dir.path() / "dist" / f);
+    ASSERT_GT(d.size(), 1000u) << f;
+    EXPECT_EQ(d, read_file(dir.path() / "inproc" / f)) << f << " differs between the window-mode federation and "
+                                                            "the composition";
+  }
+  auto log = read_file(dir.path() / "dist" / "time-master.log");
+  EXPECT_NE(log.find("window: 8 step(s)"), std::string::npos) << log;
+}

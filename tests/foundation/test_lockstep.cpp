@@ -192,3 +192,79 @@ TEST(Lockstep, ParticipantWithoutMasterGivesUp) {
   EXPECT_EQ(p.wait(30), 5);
   EXPECT_NE(p.output().find("no time master"), std::string::npos) << p.output();
 }
+
+// ---- Window mode (run.window_steps > 1, issue 10) ------------------------------------
+
+namespace {
+int max_lead(const std::string& master_log) {
+  std::smatch m;
+  static const std::regex re("reported up to (\\d+) step\\(s\\) ahead of the slowest");
+  if (!std::regex_search(master_log, m, re)) return -1;
+  return std::stoi(m[1]);
+}
+}  // namespace
+
+TEST(Window, CountersAreBitIdenticalToStrictLockstepForEveryWindow) {
+  TempDir dir("window");
+  // b does 300 us of busy work per step, so a and c can run ahead of it when allowed.
+  auto parts = three();
+  std::map<int, std::vector<std::string>> traces;
+  for (int w : {1, 3, 8}) {
+    auto scen = dir.write("s" + std::to_string(w) + ".yaml",
+                          scenario_text("window", 111, 8.0, parts, ", window_steps: " + std::to_string(w),
+                                        "work_us: 300"));
+    auto run = dir.str() + "/w" + std::to_string(w);
+    auto ps = aar::test::start_federation(scen, run, exes(parts));
+    for (auto& p : ps) ASSERT_EQ(p.wait(120), 0) << "window " << w << ": " << p.output();
+    for (const auto& p : parts) traces[w].push_back(read_file(dir.path() / ("w" + std::to_string(w)) / (p.name + ".trace")));
+    auto log = read_file(dir.path() / ("w" + std::to_string(w)) / "time-master.log");
+    EXPECT_NE(log.find("summary: 800 steps"), std::string::npos) << log;
+    const int lead = max_lead(log);
+    EXPECT_GE(lead, 0) << log;
+    EXPECT_LE(lead, w) << "a participant got further ahead than the window allows";
+  }
+  auto expect = predict(parts, 800);
+  for (size_t i = 0; i < parts.size(); ++i) {
+    auto trace = read_trace(dir.path() / "w8" / (parts[i].name + ".trace"));
+    ASSERT_EQ(trace.size(), 801u);
+    EXPECT_EQ(trace.at({800, parts[i].index}), expect[800][parts[i].index]) << parts[i].name;
+    EXPECT_EQ(traces[3][i], traces[1][i]) << parts[i].name << ": window 3 differs from strict lockstep";
+    EXPECT_EQ(traces[8][i], traces[1][i]) << parts[i].name << ": window 8 differs from strict lockstep";
+  }
+}
+
+TEST(Window, ParticipantWithoutInputsRunsAheadButNeverBeyondTheWindow) {
+  TempDir dir("window-idle");
+  // 'i' has no data inputs: only the window holds it back; 'a' and 'b' are coupled.
+  auto scen = dir.write("s.yaml",
+                        "name: window-idle\nseed: 3\nrun: {dt_s: 0.01, duration_s: 4, domain: 112, window_steps: 6}\n"
+                        "participants:\n  - {name: a, role: test}\n  - {name: b, role: test, test: {work_us: 500}}\n"
+                        "  - {name: i, role: test, test: {mode: idle}}\n");
+  auto ps = aar::test::start_federation(scen, dir.str() + "/run",
+                                        {{"a", "aar-test-participant"}, {"b", "aar-test-participant"},
+                                         {"i", "aar-test-participant"}});
+  for (auto& p : ps) ASSERT_EQ(p.wait(120), 0) << p.output();
+  auto log = read_file(dir.path() / "run" / "time-master.log");
+  const int lead = max_lead(log);
+  EXPECT_GT(lead, 1) << "the idle participant never ran ahead: " << log;
+  EXPECT_LE(lead, 6) << log;
+}
+
+TEST(Window, HungParticipantAbortsAtTheDeadlineNamingIt) {
+  TempDir dir("window-hang");
+  auto parts = three();
+  auto scen = dir.write("s.yaml", scenario_text("window-hang", 113, 60.0, parts,
+                                                ", step_deadline_s: 1.0, window_steps: 8", "hang_at_step: 150"));
+  auto ps = aar::test::start_federation(scen, dir.str() + "/run", exes(parts));
+  EXPECT_EQ(ps[0].wait(30), 3);
+  auto log = read_file(dir.path() / "run" / "time-master.log");
+  // In a window the master knows only reported progress (every W/2 steps): it names the
+  // lowest reported stamp, at most a window before the hang.
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(log, m, std::regex("step (\\d+) missed its deadline"))) << log;
+  EXPECT_GE(std::stoi(m[1]), 150 - 8);
+  EXPECT_LE(std::stoi(m[1]), 150);
+  EXPECT_NE(log.find("no answer from 'b'"), std::string::npos) << log;
+  EXPECT_EQ(ps[1].wait(10), 3);
+  EXPECT_EQ(ps[3].wait(10), 3);
+}
