@@ -353,17 +353,17 @@ class _Sampler(threading.Thread):
     Peak resident memory is VmHWM as last read before the process exits (polled every
     `interval` s). Not ru_maxrss from wait4: a child forked from this Python process
     starts with the launcher's own high-water mark (Linux carries it across exec), so it
-    would report at least the launcher's RSS. With `marks` (fractions of the run) it also
-    keeps a sample of every process's VmRSS whenever the master's progress passes one."""
+    would report at least the launcher's RSS. With series=True it also keeps every poll's
+    VmRSS of every process with the wall time and the master's last progress (simulated
+    time; NaN for aar-federation, which prints no progress lines)."""
 
-    def __init__(self, fed, interval=0.1, marks=()):
+    def __init__(self, fed, interval=0.1, series=False):
         super().__init__(daemon=True)
         self.fed, self.interval = fed, interval
         self.hwm = {}
-        self.marks = list(marks)
-        self.samples = []      # (mark, t_sim, {name: VmRSS kB})
-        self.latest = None     # (t_sim, {name: VmRSS kB}) while every process was alive
-        self.t_sim, self.total = 0.0, NAN
+        self.series = [] if series else None  # (wall s, t_sim, {name: VmRSS kB}), every process alive
+        self.t0 = time.monotonic()
+        self.t_sim, self.total = NAN, NAN
         self._stop_ev = threading.Event()
         self._console, self._pos, self._buf = None, 0, ""
 
@@ -395,13 +395,10 @@ class _Sampler(threading.Thread):
             if st:
                 self.hwm[name] = max(self.hwm.get(name, 0), st["VmHWM"])
                 snap[name] = st.get("VmRSS", 0)
-        if self.marks:
+        if self.series is not None:
             self._progress()
-            if len(snap) == len(self.fed.procs):
-                self.latest = (self.t_sim, snap)
-                frac = self.t_sim / self.total if self.total > 0 else 0.0
-                while self.marks and frac >= self.marks[0] - 1e-9:
-                    self.samples.append((self.marks.pop(0), self.t_sim, snap))
+            if snap and len(snap) == len(self.fed.procs):
+                self.series.append((time.monotonic() - self.t0, self.t_sim, snap))
 
     def run(self):
         while not self._stop_ev.is_set():
@@ -413,14 +410,14 @@ class _Sampler(threading.Thread):
         self.join(timeout=5)
 
 
-def run_measured(build, scenario, run_dir, domain=None, in_process=False, interval=0.1, marks=()):
+def run_measured(build, scenario, run_dir, domain=None, in_process=False, interval=0.1, series=False):
     """One federation through federation.Federation (the class `deploy/aar run` uses),
     with a /proc sampler. Returns a dict: ok, why, wall_s (start to every process reaped),
-    master_wall_s, sim_s, steps, hwm_kb {process: kB}, samples, latest."""
+    master_wall_s, sim_s, steps, hwm_kb {process: kB}, series (see _Sampler)."""
     run_dir = Path(run_dir)
     run_dir.mkdir(parents=True, exist_ok=True)
     res = {"ok": False, "why": "", "wall_s": NAN, "master_wall_s": NAN, "sim_s": NAN, "steps": 0, "hwm_kb": {},
-           "samples": [], "latest": None}
+           "series": []}
     try:
         info = federation.check_scenario(build, scenario, effective=run_dir / "scenario.yaml")
     except federation.ScenarioInvalid as e:
@@ -428,7 +425,7 @@ def run_measured(build, scenario, run_dir, domain=None, in_process=False, interv
         return res
     fed = federation.Federation(build, run_dir / "scenario.yaml", run_dir, info, domain=domain,
                                 show_progress=False, in_process=in_process)
-    sampler = _Sampler(fed, interval, marks)
+    sampler = _Sampler(fed, interval, series)
     try:
         fed.start()
         sampler.start()
@@ -441,7 +438,7 @@ def run_measured(build, scenario, run_dir, domain=None, in_process=False, interv
             sampler.stop()
     ms = fed.master_summary or {}
     res.update(wall_s=fed.wall, master_wall_s=ms.get("wall_s", NAN), sim_s=ms.get("sim_time_s", NAN),
-               steps=ms.get("steps", 0), hwm_kb=dict(sampler.hwm), samples=sampler.samples, latest=sampler.latest)
+               steps=ms.get("steps", 0), hwm_kb=dict(sampler.hwm), series=sampler.series or [])
     failure = fed.first_failure(codes)
     if failure or not ms:
         name, code, why = failure or ("time master", codes, "no summary line")
@@ -778,42 +775,58 @@ def soak(build, steps=1_000_000, in_process=False, window=None, scenario=DEFAULT
     run = {"dt_s": dt, "duration_s": dur, "progress_interval_s": 0.25}
     if use_w:
         run["window_steps"] = use_w
-    marks = [i / 10 for i in range(1, 10)]
     with tempfile.TemporaryDirectory() as d:
         scen = _scenario_with(scenario, Path(d) / "soak.yaml", run, longer)
         note(f"soak: {steps} steps ({dur:.0f} s simulated), {attempts} docking attempts, "
              f"{'in-process' if in_process else 'separate processes'}{f', W={use_w}' if use_w else ''}; "
              f"RSS sampled at every 10 %")
         r = run_measured(build, scen, Path(d) / "run", domain=None if in_process else 232, in_process=in_process,
-                         interval=0.5, marks=marks)
-    samples = list(r["samples"])
-    if r["latest"] and (not samples or r["latest"][0] > samples[-1][1]):
-        samples.append(("end", r["latest"][0], r["latest"][1]))
+                         interval=0.5, series=True)
+    # One sample per 10 % of the run: by simulated progress where the master prints it,
+    # else (in-process) by wall time; the last is the last poll with every process alive.
+    ser = r["series"]
+    by_sim = bool(ser) and math.isfinite(ser[-1][1]) and ser[-1][1] > 0
+    key = (lambda x: x[1]) if by_sim else (lambda x: x[0])
+    end = dur if by_sim else (ser[-1][0] if ser else 0.0)
+    samples = []
+    for i in range(1, 10):
+        hit = next((x for x in ser if math.isfinite(key(x)) and key(x) >= i / 10 * end), None)
+        if hit is not None and (not samples or hit is not samples[-1][3]):
+            samples.append((i / 10, hit[0], hit[1], hit))
+    if ser and (not samples or ser[-1] is not samples[-1][3]):
+        samples.append(("end", ser[-1][0], ser[-1][1], ser[-1]))
+    samples = [(m, w, t, x[2]) for m, w, t, x in samples]
     print(f"soak: {Path(scenario).name}, {steps} steps of {dt} s ({dur:.0f} s simulated), {attempts} attempts, "
           f"{'in-process' if in_process else 'separate processes'}{f', W={use_w}' if use_w else ''}; "
           f"wall {r['wall_s']:.0f} s; RSS (VmRSS) in MB")
-    names = list(samples[0][2].keys()) if samples else list(r["hwm_kb"].keys())
-    print(f"{'at':>5} | {'t sim s':>8} | " + " | ".join(f"{n[:12]:>12}" for n in names) + f" | {'total':>8}")
-    for mark, t, snap in samples:
+    names = list(samples[0][3].keys()) if samples else list(r["hwm_kb"].keys())
+    print(f"samples at every 10 % of the run by {'simulated time' if by_sim else 'wall time (no progress lines)'}")
+    print(f"{'at':>5} | {'wall s':>7} | {'t sim s':>8} | " + " | ".join(f"{n[:12]:>12}" for n in names)
+          + f" | {'total':>8}")
+    for mark, w, t, snap in samples:
         lab = mark if isinstance(mark, str) else f"{100 * mark:.0f}%"
-        print(f"{lab:>5} | {t:8.0f} | " + " | ".join(f"{snap.get(n, 0) / 1024:12.1f}" for n in names)
+        ts = f"{t:8.0f}" if math.isfinite(t) else f"{'-':>8}"
+        print(f"{lab:>5} | {w:7.0f} | {ts} | " + " | ".join(f"{snap.get(n, 0) / 1024:12.1f}" for n in names)
               + f" | {sum(snap.values()) / 1024:8.1f}")
-    print(f"{'peak':>5} | {'':>8} | " + " | ".join(f"{r['hwm_kb'].get(n, 0) / 1024:12.1f}" for n in names)
+    print(f"{'peak':>5} | {'':>7} | {'':>8} | " + " | ".join(f"{r['hwm_kb'].get(n, 0) / 1024:12.1f}" for n in names)
           + f" | {sum(r['hwm_kb'].values()) / 1024:8.1f}   (VmHWM)")
     failures = [] if r["ok"] else [r["why"]]
     if len(samples) >= 2:
         first, last = samples[0], samples[-1]
-        grow = {n: last[2].get(n, 0) - first[2].get(n, 0) for n in names}
-        tot0 = sum(first[2].values())
+        grow = {n: last[3].get(n, 0) - first[3].get(n, 0) for n in names}
+        tot0 = sum(first[3].values())
         tot = sum(grow.values())
         worst = max(names, key=lambda n: grow[n])
         pct = lambda g, base: 100.0 * g / base if base else NAN  # noqa: E731
-        print("growth after warm-up (" + f"{first[1]:.0f} s -> {last[1]:.0f} s simulated): "
-              + ", ".join(f"{n} {grow[n]:+d} kB ({pct(grow[n], first[2].get(n, 0)):+.1f} %)" for n in names))
+        span = (f"{first[2]:.0f} s -> {last[2]:.0f} s simulated" if by_sim else
+                f"{first[1]:.0f} s -> {last[1]:.0f} s wall, about {(last[1] - first[1]) / max(end, 1e-9) * steps:.0f} "
+                f"steps")
+        print(f"growth after warm-up ({span}): "
+              + ", ".join(f"{n} {grow[n]:+d} kB ({pct(grow[n], first[3].get(n, 0)):+.1f} %)" for n in names))
         flat = abs(tot) <= max(1024, 0.01 * tot0)
         print(f"verdict: {'no growth' if flat else 'GROWTH'}: whole federation {tot:+d} kB ({pct(tot, tot0):+.2f} %) "
-              f"over {last[1] - first[1]:.0f} s simulated ({(last[1] - first[1]) / dt:.0f} steps); largest "
-              f"{worst} {grow[worst]:+d} kB (flat = |growth| <= max(1 MB, 1 %))")
+              f"from the 10 % sample to the last ({span}); largest {worst} {grow[worst]:+d} kB "
+              f"(flat = |growth| <= max(1 MB, 1 %))")
     else:
         print("verdict: not enough samples (run too short or failed)")
         if r["ok"]:
