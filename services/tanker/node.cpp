@@ -1,13 +1,16 @@
 // Tanker participant: translation between IDL samples and the hose-drogue model.
 #include "node.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
 
+#include "aar/physics/bow_wave.h"
 #include "aar/physics/isa.h"
 
 namespace aar {
@@ -122,8 +125,17 @@ void TankerNode::initialize(NodeContext& ctx) {
   publish(ctx, 0.0);
 }
 
+namespace {
+double thread_cpu_s() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+}  // namespace
+
 void TankerNode::step(NodeContext& ctx, const StepInfo& s) {
   const auto c0 = std::chrono::steady_clock::now();
+  const double tc0 = thread_cpu_s();
   const Vector3d p_tanker = tanker_ned(s.t);
   for (auto& d : drogues_) {
     const int n = d.model->links();
@@ -157,7 +169,9 @@ void TankerNode::step(NodeContext& ctx, const StepInfo& s) {
       ctx.log().info("drogue {}: settled into the wind of step 0: drogue moved by {} m", d.id,
                      fmt3(d.model->positions(d.model->state()).back() - p0));
     }
-    const tanker::HoseSnapshot before = d.model->snapshot(in);
+    // Node positions at the start of the step (the clearance check and the bow-wave force
+    // need positions only: no derivative evaluation).
+    const std::vector<Vector3d> p_before = d.model->positions(d.model->state());
     if (d.receiver_id != 0) {
       const msg::ReceiverState& rs = receiver_in_->at(d.receiver_id, s.k);
       const Vector3d fb = to_eigen(rs.forebody_ned()), cg = to_eigen(rs.position_ned());
@@ -168,7 +182,7 @@ void TankerNode::step(NodeContext& ctx, const StepInfo& s) {
       }
       const Vector3d fb_T = fb - p_tanker;
       for (int i = 1; i <= n; ++i) {
-        const double dist = (before.p_T[i] - fb_T).norm();
+        const double dist = (p_before[i] - fb_T).norm();
         if (dist < clearance_) {
           throw InputError(where + ": receiver inside the hose of drogue " + std::to_string(d.id) +
                            ": its forebody point " + fmt3(fb) + " (NED) is " + std::to_string(dist) +
@@ -180,7 +194,10 @@ void TankerNode::step(NodeContext& ctx, const StepInfo& s) {
         in.bow_wave_scale = bow_scale_;
       }
     }
-    d.last_bow_T = in.forebody_T ? d.model->snapshot(in).bow_wave_T : Vector3d::Zero();
+    // The same expression as HoseModel::snapshot()'s bow_wave_T.
+    d.last_bow_T = in.forebody_T
+                       ? Vector3d(in.bow_wave_scale * physics::bow_wave_force(p_before.back() - *in.forebody_T))
+                       : Vector3d::Zero();
     try {
       d.model->advance(s.t + s.dt, in);
     } catch (const std::exception& e) {
@@ -190,6 +207,7 @@ void TankerNode::step(NodeContext& ctx, const StepInfo& s) {
   }
   publish(ctx, s.t + s.dt);
   cpu_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
+  thread_cpu_s_ += thread_cpu_s() - tc0;
   ++steps_;
 }
 
@@ -237,18 +255,33 @@ void TankerNode::finish(NodeContext& ctx, bool completed) {
   nlohmann::json j;
   j["completed"] = completed;
   j["steps"] = steps_;
-  j["cpu_ms_per_step"] = steps_ ? 1e3 * cpu_s_ / steps_ : 0.0;
+  j["cpu_ms_per_step"] = steps_ ? 1e3 * cpu_s_ / steps_ : 0.0;  // wall time in step()
+  j["thread_cpu_us_per_step"] = steps_ ? 1e6 * thread_cpu_s_ / steps_ : 0.0;  // CPU time in step()
   for (const auto& d : drogues_) {
     nlohmann::json e;
     e["id"] = d.id;
     e["receiver_id"] = d.receiver_id;
     e["equilibrium_chord_angle_deg"] = d.equilibrium_angle * 180.0 / M_PI;
     e["origin_T_m"] = {d.origin_T.x(), d.origin_T.y(), d.origin_T.z()};
-    e["cvode_steps"] = d.model->internal_steps();
-    e["rhs_evaluations"] = d.model->rhs_evaluations();
+    const auto st = d.model->stats();
+    e["cvode_steps"] = st.steps;
+    e["rhs_evaluations"] = st.rhs_evals;
+    e["cvode_err_test_fails"] = st.err_test_fails;
+    e["cvode_nonlin_iters"] = st.nonlin_iters;
+    e["cvode_nonlin_conv_fails"] = st.nonlin_conv_fails;
+    e["cvode_last_order"] = st.last_order;
+    e["cvode_last_step_s"] = st.last_step;
+    ctx.log().info("drogue {}: CVODE per step: {:.2f} internal steps, {:.2f} RHS evaluations, {:.3f} "
+                   "error test failures, {:.2f} nonlinear iterations, {:.3f} convergence failures",
+                   d.id, double(st.steps) / std::max<uint32_t>(steps_, 1),
+                   double(st.rhs_evals) / std::max<uint32_t>(steps_, 1),
+                   double(st.err_test_fails) / std::max<uint32_t>(steps_, 1),
+                   double(st.nonlin_iters) / std::max<uint32_t>(steps_, 1),
+                   double(st.nonlin_conv_fails) / std::max<uint32_t>(steps_, 1));
     j["drogues"].push_back(e);
   }
-  ctx.log().info("tanker: {} steps, {:.3f} ms CPU per step", steps_, steps_ ? 1e3 * cpu_s_ / steps_ : 0.0);
+  ctx.log().info("tanker: {} steps, {:.3f} ms per step in step() (wall), {:.1f} us thread CPU per step",
+                 steps_, steps_ ? 1e3 * cpu_s_ / steps_ : 0.0, steps_ ? 1e6 * thread_cpu_s_ / steps_ : 0.0);
   if (!ctx.run_dir().empty()) {
     std::ofstream(ctx.run_dir() / "tanker_summary.json") << j.dump(2) << "\n";
   }

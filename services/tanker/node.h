@@ -49,7 +49,8 @@ class TankerNode : public Node {
   double bow_scale_ = 1.0, max_wind_ = 100.0, clearance_ = 1.0;
   bool bow_wave_ = true;
   bool settle_first_ = true;
-  double cpu_s_ = 0.0;
+  double cpu_s_ = 0.0;         // wall time spent in step()
+  double thread_cpu_s_ = 0.0;  // thread CPU time spent in step()
   uint32_t steps_ = 0;
 
   Eigen::Vector3d tanker_ned(double t) const;

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "aar/physics/bow_wave.h"
+#include "fast_nvector.h"
 
 namespace aar::tanker {
 
@@ -113,6 +114,8 @@ HoseModel::HoseModel(const HoseParams& params, const FlightCondition& cond,
   for (auto* vv : {&w.lo, &w.di, &w.up, &w.rhs, &w.ten}) vv->resize(n_ + 2);
   check_flag(SUNContext_Create(nullptr, &w.ctx), "SUNContext_Create");
   w.y = N_VNew_Serial(state_size(), w.ctx);
+  // Optimised vector kernels (same arithmetic) before anything clones the template.
+  if (w.y) use_fast_serial_ops(w.y);
   w.mem = CVodeCreate(method == Integrator::Bdf ? CV_BDF : CV_ADAMS, w.ctx);
   if (method == Integrator::AdamsFixedPoint) {
     w.NLS = SUNNonlinSol_FixedPoint(w.y, 0, w.ctx);
@@ -387,6 +390,20 @@ long HoseModel::internal_steps() const {
   long n = 0;
   if (w_->initialized) CVodeGetNumSteps(w_->mem, &n);
   return n;
+}
+
+HoseModel::Stats HoseModel::stats() const {
+  Stats s;
+  if (!w_->initialized) return s;
+  void* m = w_->mem;
+  CVodeGetNumSteps(m, &s.steps);
+  CVodeGetNumRhsEvals(m, &s.rhs_evals);
+  CVodeGetNumErrTestFails(m, &s.err_test_fails);
+  CVodeGetNumNonlinSolvIters(m, &s.nonlin_iters);
+  CVodeGetNumNonlinSolvConvFails(m, &s.nonlin_conv_fails);
+  CVodeGetLastOrder(m, &s.last_order);
+  CVodeGetLastStep(m, &s.last_step);
+  return s;
 }
 
 long HoseModel::jacobian_evaluations() const {

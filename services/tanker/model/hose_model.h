@@ -161,6 +161,13 @@ class HoseModel {
   long rhs_evaluations() const;
   long internal_steps() const;
   long jacobian_evaluations() const;
+  /// CVODE's counters since construction (cumulative over every set_state()).
+  struct Stats {
+    long steps = 0, rhs_evals = 0, err_test_fails = 0, nonlin_iters = 0, nonlin_conv_fails = 0;
+    int last_order = 0;
+    double last_step = 0.0;
+  };
+  Stats stats() const;
 
  struct Work;  // CVODE memory and scratch (defined in hose_model.cpp)
 
