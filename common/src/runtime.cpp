@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <csignal>
+#include <fstream>
 #include <iostream>
 #include <thread>
 
@@ -152,7 +153,11 @@ class RuntimeLoop {
       // step waits for its inputs, wake for those too. One wake-up per step instead of one
       // per sample.
       const bool need_inputs = initialized && done_step <= limit && done_step < end;
+      auto t_wait = Clock::now();
       (need_inputs ? rt_.waitset_ : rt_.tick_waitset_).wait(active, eprosima::fastrtps::Duration_t(0, 50'000'000));
+      auto t_woke = Clock::now();
+      (initialized ? wait_s_ : wait_start_s_) += std::chrono::duration<double>(t_woke - t_wait).count();
+      ++wakeups_;
 
       // 1. Step grants.
       bool got_tick = false;
@@ -176,6 +181,7 @@ class RuntimeLoop {
             return exit_code::aborted;
           case msg::RUN_STOP:
             log.info("run complete at step {} (t = {:.3f} s)", tick.header().step(), tick.header().sim_time());
+            log_profile(done_step);
             try {
               node_.finish(ctx_, true);
             } catch (const std::exception& e) {
@@ -230,7 +236,9 @@ class RuntimeLoop {
         // whole window ahead); later ones are from the future.
         detail::StampPolicy policy{sc.run_id(), static_cast<uint32_t>(std::max<int64_t>(done_step, 0) + window)};
         std::vector<std::string> refusals;
+        auto t_drain = Clock::now();
         for (auto& in : rt_.inputs_) in->drain(policy, refusals);
+        take_s_ += std::chrono::duration<double>(Clock::now() - t_drain).count();
         for (const auto& r : refusals) log.warn("refused input: {}", r);
         if (!(initialized && done_step <= limit && done_step < end)) break;
         const int64_t k = done_step;
@@ -306,7 +314,38 @@ class RuntimeLoop {
     }
     rt_.writing_allowed_ = false;
     last_wall_ = std::chrono::duration<double>(Clock::now() - t0).count();
+    if (k >= 0) {
+      if (k == 0) {
+        t_first_step_ = t0;  // the profile covers steps 0 .. end - 1
+        rt_.write_s_ = 0.0;
+        rt_.writes_ = 0;
+        take_s_ = wait_s_ = report_s_ = 0.0;
+        wakeups_ = 0;
+      }
+      step_s_ += last_wall_;
+    }
     return true;
+  }
+
+  // The per-step profile: where this participant's wall time went, and the same as JSON
+  // (<run_dir>/<name>_profile.json) for the launcher's table.
+  void log_profile(int64_t steps) {
+    if (steps <= 0) return;
+    const double n = static_cast<double>(steps);
+    const double model = std::max(0.0, step_s_ - rt_.write_s_);
+    const double total = std::chrono::duration<double>(Clock::now() - t_first_step_).count();
+    const double other = std::max(0.0, total - step_s_ - take_s_ - wait_s_ - report_s_);
+    rt_.log_->info("profile per step over {} steps: model {:.1f} us, DDS writes {:.1f} us ({:.2f} samples), DDS takes "
+                   "{:.1f} us, StepDone {:.1f} us, waiting {:.1f} us ({:.2f} wake-ups), other {:.1f} us; wall {:.1f} us",
+                   steps, model / n * 1e6, rt_.write_s_ / n * 1e6, rt_.writes_ / n, take_s_ / n * 1e6,
+                   report_s_ / n * 1e6, wait_s_ / n * 1e6, wakeups_ / n, other / n * 1e6, total / n * 1e6);
+    if (rt_.run_dir_.empty()) return;
+    std::ofstream f(rt_.run_dir_ / (rt_.self_.name + "_profile.json"));
+    f << "{\"steps\": " << steps << ", \"model_us\": " << model / n * 1e6 << ", \"write_us\": " << rt_.write_s_ / n * 1e6
+      << ", \"samples_per_step\": " << rt_.writes_ / n << ", \"take_us\": " << take_s_ / n * 1e6
+      << ", \"stepdone_us\": " << report_s_ / n * 1e6 << ", \"wait_us\": " << wait_s_ / n * 1e6
+      << ", \"wakeups_per_step\": " << wakeups_ / n << ", \"other_us\": " << other / n * 1e6
+      << ", \"wall_us\": " << total / n * 1e6 << "}\n";
   }
 
   void send_done(int64_t stamp, msg::DoneStatus st, const std::string& message, double wall) {
@@ -318,7 +357,9 @@ class RuntimeLoop {
     d.status(st);
     d.message(message.substr(0, 255));
     d.wall_step_s(wall);
+    auto t0 = Clock::now();
     write_sample(done_writer_, d);
+    report_s_ += std::chrono::duration<double>(Clock::now() - t0).count();
   }
 
   // After reporting an error: wait (briefly) for the master's ABORT, then exit.
@@ -345,6 +386,11 @@ class RuntimeLoop {
   dds::DataWriter* join_writer_ = nullptr;
   dds::DataWriter* done_writer_ = nullptr;
   double last_wall_ = 0.0;  // [s] wall time of the last do_step
+  // Profile of steps 0 .. end - 1 [s]: in step() (model + writes), draining inputs,
+  // writing StepDone, waiting on the WaitSet (before INIT counted apart).
+  double step_s_ = 0.0, take_s_ = 0.0, report_s_ = 0.0, wait_s_ = 0.0, wait_start_s_ = 0.0;
+  uint64_t wakeups_ = 0;
+  Clock::time_point t_first_step_ = Clock::now();
 };
 
 int Runtime::run(Node& node, bool debug) {

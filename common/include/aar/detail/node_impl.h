@@ -1,5 +1,6 @@
 #pragma once
 // Implementation details of node.h (templates). Not part of the service API.
+#include <chrono>
 #include <map>
 #include <memory>
 #include <string>
@@ -156,9 +157,18 @@ class Runtime {
     sample.header().run_id(scenario_.run_id());
     sample.header().step(out_step_);
     sample.header().sim_time(out_step_ * scenario_.dt());
-    if (out->writer) write_sample(out->writer, sample);
+    if (out->writer) {
+      const auto t0 = std::chrono::steady_clock::now();
+      write_sample(out->writer, sample);
+      write_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      ++writes_;
+    }
     static_cast<TypedOutput<T>*>(out)->deliver(sample);
   }
+
+  // Where this participant's wall time goes (the per-step profile logged at the end).
+  double write_s_ = 0.0;  // [s] in DataWriter::write (inside step())
+  uint64_t writes_ = 0;   // samples written
 
   const Scenario& scenario_;
   RosterEntry self_;
