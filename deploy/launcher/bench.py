@@ -99,6 +99,23 @@ def spread(xs, f="{:.1f}"):
     return f.format(min(xs)) if len(xs) == 1 else f"{f.format(min(xs))}-{f.format(max(xs))}"
 
 
+def keep_failed(run_dir, what):
+    """Copies a failed run's folder out of the temporary directory into
+    results/bench-failed/<what>-<time>/ (logs and consoles); returns the new path."""
+    import shutil
+    dst = ROOT / "results" / "bench-failed" / f"{what}-{datetime.datetime.now().strftime('%Y%m%d-%H%M%S')}-" \
+        f"{Path(run_dir).name}"
+    try:
+        shutil.copytree(run_dir, dst)
+        return dst
+    except OSError:
+        return run_dir
+
+
+def met(value, ok):
+    return "-" if not math.isfinite(value) else ("met" if ok else "NOT met")
+
+
 def ratio(a, b):
     return a / b if (math.isfinite(a) and math.isfinite(b) and b != 0) else NAN
 
@@ -326,7 +343,7 @@ def lockstep(build, steps, secure=False, repeats=3, window=8):
         rr = ratio(lm, bm)
         print(f"{n:>7} | {tm:6.1f} ({tp:6.1f}) | {bm:6.1f} ({bp:6.1f}) | {lm:6.1f} ({lp:6.1f}) | "
               f"{1e6 / lm if lm else NAN:7.0f} | {rr:13.2f} | {spread(per, '{:.2f}'):>11} | "
-              f"{'met' if rr <= 1.2 else 'NOT met' if math.isfinite(rr) else '-'}")
+              f"{met(rr, rr <= 1.2)}")
     print(f"issue floors (us/step): threads {FLOOR_THREADS}, UDP sockets {FLOOR_UDP}, bare Fast DDS {FLOOR_DDS}")
     if use_w:
         print(f"\nwindow mode, run.window_steps = {use_w} vs strict lockstep (W = 1), same repeats; mean us/step = "
@@ -443,8 +460,10 @@ def run_measured(build, scenario, run_dir, domain=None, in_process=False, interv
     if failure or not ms:
         name, code, why = failure or ("time master", codes, "no summary line")
         f, tail = fed.log_tail(name) if failure else (None, [])
-        res["why"] = (f"{'in-process' if in_process else 'distributed'} run in {run_dir}: {name} exited {code}: "
-                      f"{why}" + (f"; last line of {f}: {tail[-1][-200:]}" if tail else ""))
+        kept = keep_failed(run_dir, "in-process" if in_process else "distributed")
+        res["why"] = (f"{'in-process' if in_process else 'distributed'} run: {name} exited {code}: {why}"
+                      + (f"; last line of {Path(f).name}: {tail[-1][-200:]}" if tail else "")
+                      + f"; run folder kept in {kept}")
         return res
     res["ok"] = True
     return res
@@ -516,8 +535,8 @@ def federation_bench(build, repeats=3, duration=None, window=8, scenario=DEFAULT
             continue
         wall = med([r["wall_s"] for r in ok[label]])
         rtf, rr = ratio(sim, wall), ratio(wall, inproc_wall)
-        print(f"targets, {label}: x{rtf:.1f} real time (target >= 50: {'met' if rtf >= 50 else 'NOT met'}), "
-              f"{rr:.2f} x in-process (target <= 2: {'met' if rr <= 2 else 'NOT met'})")
+        print(f"targets, {label}: x{rtf:.1f} real time (target >= 50: {met(rtf, rtf >= 50)}), "
+              f"{rr:.2f} x in-process (target <= 2: {met(rr, rr <= 2)})")
 
     print("\npeak resident memory (VmHWM, MB; median over repeats; /proc polled every 0.1 s until exit)")
     names = []
@@ -642,8 +661,9 @@ def campaign_bench(build, run_one, repeats=2, seeds=2, jobs=None, strategy=2, tu
                                     "ok": code == 0 and nruns > 0, "mode": mode})
                 if code != 0 or nruns == 0:
                     tail = log.read_text(errors="replace").strip().splitlines()[-3:]
+                    kept = keep_failed(out, "campaign") if out.exists() else None
                     failures.append(f"{label} campaign, repeat {rep + 1}: exit {code}, {nruns} runs: "
-                                    + " / ".join(tail))
+                                    + " / ".join(tail) + f" (its folder kept in {kept})")
                 note(f"repeat {rep + 1}/{repeats}, {label}: {nruns} runs, {natt} attempts, {sim:.0f} s simulated "
                      f"in {wall:.0f} s{'' if code == 0 else f' (exit {code})'}")
 
@@ -724,7 +744,8 @@ def scale(build, duration_s, run_one, counts=(1, 2, 4, 8), repeats=3):
                 chain = sum(v for k, v in cpu.items() if k.split("-")[0] in ("receiver", "sensor", "guidance")) / n
                 ok = code == 0 and math.isfinite(sim)
                 if not ok:
-                    failures.append(f"{n} receivers, repeat {rep + 1}: exit {code} (run folder {run_dir})")
+                    kept = keep_failed(run_dir, f"scaling-{n}") if run_dir else None
+                    failures.append(f"{n} receivers, repeat {rep + 1}: exit {code} (run folder kept in {kept})")
                 per[n].append({"ok": ok, "wall": run.get("wall_s", NAN) / sim, "cpu": sum(cpu.values()) / sim,
                                "tanker": cpu.get("tanker", NAN) / sim, "atmo": cpu.get("atmosphere", NAN) / sim,
                                "chain": chain / sim, "sps": run.get("steps_per_s", NAN)})
@@ -749,7 +770,7 @@ def scale(build, duration_s, run_one, counts=(1, 2, 4, 8), repeats=3):
     g = ratio(ratio(tn, t1), counts[-1] / counts[0])
     if math.isfinite(g):
         print(f"growth {counts[0]} -> {counts[-1]} receivers: x{ratio(tn, t1):.2f} for x{counts[-1] / counts[0]:.0f} "
-              f"receivers = {g:.2f} x linear (target <= 1: {'met' if g <= 1 else 'NOT met'})")
+              f"receivers = {g:.2f} x linear (target <= 1: {met(g, g <= 1)})")
     return finish("scaling", failures, total)
 
 
