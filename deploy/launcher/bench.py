@@ -136,6 +136,16 @@ def finish(what, failures, total):
     return 0
 
 
+SERVICES = ["aar-scenario", "aar-time-master", "aar-atmosphere", "aar-tanker", "aar-receiver", "aar-sensor",
+            "aar-guidance"]
+
+
+def missing(build, names):
+    """A message naming the executables of `names` not built in `build`, or None."""
+    gone = [n for n in names if not os.access(_bin(build, n), os.X_OK)]
+    return f"not built in {build}/bin: {', '.join(gone)} (deploy/aar build)" if gone else None
+
+
 _schema_cache = {}
 
 
@@ -268,6 +278,10 @@ def lockstep_secure(build, steps):
 
 
 def lockstep(build, steps, secure=False, repeats=3, window=8):
+    m = missing(build, ["aar-bench-barrier", "aar-test-participant", "aar-time-master", "aar-scenario"])
+    if m:
+        print(f"aar bench lockstep: {m}", file=sys.stderr)
+        return 2
     if secure:
         return lockstep_secure(build, steps)
     header("lockstep")
@@ -483,6 +497,10 @@ def _scenario_with(src, dst, run=None, mutate=None):
 # ---------------------------------------------------------------- federation
 
 def federation_bench(build, repeats=3, duration=None, window=8, scenario=DEFAULT_SCENARIO):
+    m = missing(build, SERVICES + ["aar-federation"])
+    if m:
+        print(f"aar bench federation: {m}", file=sys.stderr)
+        return 2
     header("federation")
     use_w = window if (window and window > 1 and schema_has(build, "run.window_steps")) else None
     if window and window > 1 and not use_w:
@@ -597,6 +615,10 @@ def campaign_bench(build, run_one, repeats=2, seeds=2, jobs=None, strategy=2, tu
     import contextlib
     import yaml
     import campaign
+    m = missing(build, SERVICES + ["aar-federation"])
+    if m:
+        print(f"aar bench campaign: {m}", file=sys.stderr)
+        return 2
     header("campaign")
     jobs = jobs or max(1, os.cpu_count() or 2)
     try:
@@ -723,6 +745,10 @@ def scale(build, duration_s, run_one, counts=(1, 2, 4, 8), repeats=3):
 
     One federation per count (3 + 3n processes), run one after the other, each on its
     own DDS domain (214-217); the CPU columns say where the time goes."""
+    m = missing(build, SERVICES)
+    if m:
+        print(f"aar bench scaling: {m}", file=sys.stderr)
+        return 2
     header("scaling")
     per = {n: [] for n in counts}
     failures, total = [], 0
@@ -781,6 +807,10 @@ def soak(build, steps=1_000_000, in_process=False, window=None, scenario=DEFAULT
     attempts stretched over the run (one cycle of 50 s each), RSS of every process at
     every 10 % of the run; the growth is taken from the 10 % sample (after warm-up) to
     the last sample before the end."""
+    m = missing(build, ["aar-federation", "aar-scenario"] if in_process else SERVICES)
+    if m:
+        print(f"aar bench soak: {m}", file=sys.stderr)
+        return 2
     header("soak")
     dt = 0.01
     dur = steps * dt
