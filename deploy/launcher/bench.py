@@ -469,7 +469,8 @@ def run_measured(build, scenario, run_dir, domain=None, in_process=False, interv
             sampler.stop()
     ms = fed.master_summary or {}
     res.update(wall_s=fed.wall, master_wall_s=ms.get("wall_s", NAN), sim_s=ms.get("sim_time_s", NAN),
-               steps=ms.get("steps", 0), hwm_kb=dict(sampler.hwm), series=sampler.series or [])
+               steps=ms.get("steps", 0), hwm_kb=dict(sampler.hwm), series=sampler.series or [],
+               events={f.name: f.read_text() for f in sorted(run_dir.glob("events-*.jsonl"))})
     failure = fed.first_failure(codes)
     if failure or not ms:
         name, code, why = failure or ("time master", codes, "no summary line")
@@ -556,6 +557,14 @@ def federation_bench(build, repeats=3, duration=None, window=8, scenario=DEFAULT
         print(f"targets, {label}: x{rtf:.1f} real time (target >= 50: {met(rtf, rtf >= 50)}), "
               f"{rr:.2f} x in-process (target <= 2: {met(rr, rr <= 2)})")
 
+    ref = next((r for r in ok["distributed W=1"]), None)
+    for label, _, _ in modes[1:]:
+        other = next((r for r in ok[label]), None)
+        if ref and other:
+            same = bool(ref["events"]) and other["events"] == ref["events"]
+            n_att = sum(len(t.splitlines()) for t in ref["events"].values())
+            print(f"docking events (events-*.jsonl, {n_att} attempts) of {label} vs distributed W=1: "
+                  f"{'identical' if same else 'DIFFERENT'}")
     print("\npeak resident memory (VmHWM, MB; median over repeats; /proc polled every 0.1 s until exit)")
     names = []
     for label, inproc, _ in modes:
