@@ -298,11 +298,14 @@ def lockstep(build, steps, secure=False, repeats=3, window=8):
         for rep in range(repeats):
             for k, n in enumerate(counts):
                 total += 1
-                r = subprocess.run([_bin(build, "aar-bench-barrier"), "threads", str(n), str(steps)],
-                                   capture_output=True, text=True, timeout=600)
-                t = _result(r.stdout, "threads")
-                if r.returncode != 0 or not math.isfinite(t[0]):
-                    failures.append(f"threads barrier, {n} workers, repeat {rep + 1}: exit {r.returncode}")
+                try:
+                    r = subprocess.run([_bin(build, "aar-bench-barrier"), "threads", str(n), str(steps)],
+                                       capture_output=True, text=True, timeout=max(600, steps * 0.05))
+                    t, rc = _result(r.stdout, "threads"), r.returncode
+                except subprocess.TimeoutExpired:
+                    t, rc = (NAN, NAN), "timed out"
+                if rc != 0 or not math.isfinite(t[0]):
+                    failures.append(f"threads barrier, {n} workers, repeat {rep + 1}: exit {rc}")
                 thr[n].append(t)
 
                 total += 1
