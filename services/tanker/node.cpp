@@ -58,6 +58,10 @@ void TankerNode::configure(NodeContext& ctx) {
   clearance_ = sc.get<double>("tanker.hose_clearance_m");
   settle_first_ = sc.get<bool>("tanker.settle_in_first_wind");
   const double rtol = sc.get<double>("tanker.rtol"), atol = sc.get<double>("tanker.atol");
+  // tanker.rate_atol (absolute tolerance of the hose's angular rates) is read when the
+  // schema declares it; without it the rates use tanker.atol like the angles.
+  const bool has_rate_atol = sc.has("tanker.rate_atol");
+  const double rate_atol = has_rate_atol ? sc.get<double>("tanker.rate_atol") : atol;
   const auto method = integrator_from(sc.get<std::string>("tanker.integrator"));
 
   const physics::IsaState atm = physics::isa(altitude_);
@@ -90,6 +94,7 @@ void TankerNode::configure(NodeContext& ctx) {
     d.mount_T = Vector3d(m[0], m[1], m[2]);
     try {
       d.model = std::make_unique<tanker::HoseModel>(p, cond, d.mount_T, rtol, atol, method);
+      d.model->set_rate_tolerance(rate_atol);
     } catch (const std::invalid_argument& e) {
       throw ScenarioError(sc.origin() + ": " + k + "*: " + e.what());
     }
@@ -104,9 +109,9 @@ void TankerNode::configure(NodeContext& ctx) {
     receiver_in_->expect(rid);
   }
   ctx.log().info("tanker: V_T {} m/s, h_T {} m, rho {:.4f} kg/m^3, mu {:.4e} Pa s, {} drogue(s), "
-                 "CVODE {} rtol {} atol {}",
+                 "CVODE {} rtol {} atol {} (rates {})",
                  speed_, altitude_, cond.density_kgpm3, cond.viscosity_pas, drogues_.size(),
-                 sc.get<std::string>("tanker.integrator"), rtol, atol);
+                 sc.get<std::string>("tanker.integrator"), rtol, atol, rate_atol);
 }
 
 void TankerNode::initialize(NodeContext& ctx) {

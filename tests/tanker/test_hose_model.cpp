@@ -5,6 +5,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
+#include <random>
 #include <vector>
 
 #include "aar/physics/bow_wave.h"
@@ -270,4 +272,91 @@ TEST(HoseDynamics, ReceiverAtContactPushesDrogueAway) {
   EXPECT_LT(d.z(), -0.05);
   // and it has settled: velocity small
   EXPECT_LT(s.v_T.back().norm(), 0.02);
+}
+
+namespace {
+// Drogue trajectory over 20 s of gusty air: a Gauss-Markov wind (sigma 1 m/s, 1 s
+// correlation, a little different at every node) held constant over each 10 ms step,
+// as the federation delivers it, and a receiver's bow wave at contact distance.
+struct GustRun {
+  std::vector<Vector3d> drogue;
+  long rhs = 0, steps = 0;
+  double cpu_us_per_step = 0.0;
+};
+GustRun gust_run(double rtol, double atol, double rate_atol) {
+  HoseModel m(HoseParams{}, table1(), Vector3d(-10, 0, 1), rtol, atol);
+  m.set_rate_tolerance(rate_atol);
+  const Eigen::VectorXd x0 = m.equilibrium({});
+  const Vector3d eq = m.positions(x0).back();
+  m.set_state(x0, 0.0);
+  std::mt19937_64 rng(42);
+  std::normal_distribution<double> g(0.0, 1.0);
+  const double dt = 0.01, a = std::exp(-dt / 1.0), b = std::sqrt(1 - a * a);
+  Vector3d w = Vector3d::Zero();
+  HoseInputs in;
+  in.forebody_T = eq - Vector3d(2.4, 0.54, 0.0);
+  GustRun r;
+  const auto c0 = std::clock();
+  for (int k = 0; k < 2000; ++k) {
+    w = a * w + b * Vector3d(g(rng), g(rng), g(rng));
+    in.wind_T.assign(20, w);
+    for (int i = 0; i < 20; ++i) in.wind_T[i] += 0.05 * Vector3d(g(rng), g(rng), g(rng));
+    m.advance((k + 1) * dt, in);
+    r.drogue.push_back(m.positions(m.state()).back());
+  }
+  r.cpu_us_per_step = 1e6 * double(std::clock() - c0) / CLOCKS_PER_SEC / 2000;
+  r.rhs = m.rhs_evaluations();
+  r.steps = m.internal_steps();
+  return r;
+}
+double max_deviation(const GustRun& a, const GustRun& b) {
+  double d = 0.0;
+  for (size_t i = 0; i < a.drogue.size(); ++i) d = std::max(d, (a.drogue[i] - b.drogue[i]).norm());
+  return d;
+}
+}  // namespace
+
+TEST(HoseDynamics, RateToleranceKeepsTheDrogueTrajectoryInGustyAir) {
+  // GIVEN a tight reference and the federation's tolerances (rtol 1e-6, atol 1e-8), with
+  // the rates' absolute tolerance at atol (the default) and at 1e-6 rad/s (100 x atol)
+  const GustRun ref = gust_run(1e-10, 1e-12, 1e-12);
+  const GustRun same = gust_run(1e-6, 1e-8, 1e-8);
+  const GustRun rate = gust_run(1e-6, 1e-8, 1e-6);
+  double travel = 0.0;
+  for (const auto& p : ref.drogue) travel = std::max(travel, (p - ref.drogue.front()).norm());
+  std::printf("gusty air, 20 s: drogue moves up to %.3f m; vs tight reference: atol 1e-8 everywhere "
+              "%.2e m (%.1f RHS, %.1f steps per 10 ms, %.0f us), rates 1e-6 %.2e m (%.1f RHS, %.1f steps, %.0f us)\n",
+              travel, max_deviation(same, ref), same.rhs / 2000.0, same.steps / 2000.0, same.cpu_us_per_step,
+              max_deviation(rate, ref), rate.rhs / 2000.0, rate.steps / 2000.0, rate.cpu_us_per_step);
+  // THEN both stay within a millimetre of the reference (docking resolves centimetres:
+  // R_C = 0.2 m), and the rate tolerance needs far fewer right-hand-side evaluations
+  EXPECT_GT(travel, 0.1);
+  EXPECT_LT(max_deviation(same, ref), 1e-3);
+  EXPECT_LT(max_deviation(rate, ref), 1e-3);
+  EXPECT_LT(rate.rhs, same.rhs);
+}
+
+TEST(HoseDynamics, RateToleranceKeepsPeriodAndDamping) {
+  // The lateral release of DisplacedDrogueReturnsWithLightlyDampedOscillation with the
+  // rates at 1e-6 rad/s: the same period and damping ratio to 0.1 %.
+  auto release = [](double rate_atol) {
+    HoseModel m(HoseParams{}, table1(), Vector3d::Zero(), 1e-6, 1e-8);
+    m.set_rate_tolerance(rate_atol);
+    HoseInputs push;
+    push.drogue_force_T = Vector3d(0, 100, 0);
+    const double y_eq = m.positions(m.equilibrium({})).back().y();
+    m.set_state(m.equilibrium(push), 0.0);
+    std::vector<double> y;
+    for (int k = 0; k < 4000; ++k) {
+      m.advance((k + 1) * 0.01, HoseInputs{});
+      y.push_back(m.positions(m.state()).back().y() - y_eq);
+    }
+    return y;
+  };
+  const auto a = release(1e-8), b = release(1e-6);
+  double worst = 0.0;
+  for (size_t i = 0; i < a.size(); ++i) worst = std::max(worst, std::abs(a[i] - b[i]));
+  std::printf("lateral release, rates at 1e-6 rad/s: largest difference %.2e m over 40 s (amplitude %.3f m)\n",
+              worst, std::abs(a.front()));
+  EXPECT_LT(worst, 1e-3 * std::abs(a.front()));
 }

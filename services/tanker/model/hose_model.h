@@ -132,6 +132,16 @@ class HoseModel {
   /// dependent) is not included: use a settle with advance() for it. Returns a state.
   Eigen::VectorXd equilibrium(const HoseInputs& in) const;
 
+  /// Absolute tolerance on the angular rates [rad/s] (default: atol, one scalar tolerance
+  /// for the whole state, as before). The state mixes angles [rad] and rates [rad/s]; with
+  /// atol 1e-8 on both, the rates are held about 100 times tighter than the angles' own
+  /// accuracy implies, and every input change at a step boundary (wind, bow wave: zero-
+  /// order hold) then costs two error-test failures and four tiny internal steps. A rate
+  /// tolerance of atol x omega_max (omega_max about 100 rad/s, the fastest link mode)
+  /// weights both parts by the same position error (README "Performance").
+  void set_rate_tolerance(double atol_rate);
+  double rate_tolerance() const { return rate_atol_; }
+
   /// Replace the state (angles, rates) at time t and restart the integrator.
   void set_state(const Eigen::VectorXd& x, double t);
   const Eigen::VectorXd& state() const { return x_; }
@@ -178,12 +188,18 @@ class HoseModel {
   int n_;
   double l_;                    // link length
   std::vector<double> m_;       // node masses 1..N (index 0 = node 1)
+  std::vector<double> inv_m_, mg_;  // 1 / m_i, m_i g (0 without gravity)
+  double inv_l_ = 0.0;          // 1 / l
+  double re_per_speed_ = 0.0;   // Re per m/s of speed: D_h / nu
+  double kf_ = 0.0, kn_ = 0.0, kd_ = 0.0;  // skin friction, normal and drogue drag factors
   double rtol_, atol_;
+  double rate_atol_;            // absolute tolerance of the rates (default atol_)
   Integrator method_;
   Eigen::VectorXd x_;
   double t_ = 0.0;
   std::unique_ptr<Work> w_;     // CVODE memory and scratch
 
+  void apply_tolerances();
   void loads(const std::vector<Eigen::Vector3d>& p, const std::vector<Eigen::Vector3d>& v,
              const std::vector<Eigen::Vector3d>& n, const HoseInputs& in,
              std::vector<Eigen::Vector3d>& q, Eigen::Vector3d* bow) const;
