@@ -10,7 +10,7 @@ base: campaign-base.yaml
 strategies: [1, 2, 3]
 turbulence: [small, light, moderate]
 seeds: 2
-attempts: 53                # run.duration_s = start_s + 52 cycle_s + tail_s = 2680 s
+attempts: 53                # run.duration_s = start_s + 52 cycle_s + tail_s = 2700 s
 tail_s: 80                  # room for a few no-go observations before the last attempt
 count_from_attempt: 4
 min_counted_attempts: 100
