@@ -41,9 +41,11 @@
 // paper (tests/tanker/test_hose_model.cpp prints them).
 //
 // Integration: SUNDIALS CVODE, by default Adams-Moulton with fixed-point iteration (the
-// hose is not stiff at these tolerances: about 0.09 ms of CPU per 10 ms step for 20
-// links, against about 1 ms for BDF with Newton and the dense linear solver, which is
-// available as Integrator::Bdf / Adams), tolerances rtol/atol on the state, over each call of advance() with a stop time, so
+// hose is not stiff at these tolerances: about 0.06 ms of CPU per 10 ms step for 20
+// links in turbulence; BDF with Newton and the dense linear solver (slower) is
+// available as Integrator::Bdf / Adams), tolerances rtol/atol on the state (the rates'
+// absolute tolerance separately with set_rate_tolerance), with the optimised vector
+// kernels of fast_nvector.h, over each call of advance() with a stop time, so
 // the right-hand side is never evaluated past the step (inputs are held constant over
 // a step: zero-order hold, Jacobi coupling).
 #include <Eigen/Core>
