@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <climits>
+#include <cmath>
 #include <cstdint>
 #include <chrono>
 #include <csignal>
@@ -26,6 +27,24 @@ int64_t g_max_stamp = -1;
 void on_signal(int) { g_signal = true; }
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 }  // namespace
+
+void TimeMaster::StepHistogram::add(double us) {
+  const double v = std::max(us, 1.0);
+  const size_t i = std::min(bins.size() - 1, static_cast<size_t>(std::log(v) / std::log(kRatio)));
+  ++bins[i];
+  ++n;
+  max_us = std::max(max_us, us);
+}
+
+double TimeMaster::StepHistogram::quantile(double q) const {
+  const uint64_t rank = static_cast<uint64_t>(q * static_cast<double>(n));
+  uint64_t seen = 0;
+  for (size_t i = 0; i < bins.size(); ++i) {
+    seen += bins[i];
+    if (seen > rank) return std::min(max_us, std::pow(kRatio, static_cast<double>(i + 1)));
+  }
+  return max_us;
+}
 
 TimeMaster::TimeMaster(const Scenario& sc, const RosterEntry& self, std::shared_ptr<spdlog::logger> log,
                        Participant& dds, bool debug)
@@ -284,7 +303,7 @@ int TimeMaster::run() {
     if (m > done) {
       // Wall time per step, shared evenly by the steps the window moved on.
       const float per_step = static_cast<float>(seconds_since(t_progress) * 1e6 / static_cast<double>(m - done));
-      for (int64_t j = done; j < m; ++j) step_us_.push_back(per_step);
+      for (int64_t j = done; j < m; ++j) step_us_.add(per_step);
       t_progress = Clock::now();
       done = m;
       if (done < static_cast<int64_t>(end)) grant();
@@ -319,11 +338,9 @@ int TimeMaster::run() {
   for (auto& [i, p] : peers_)
     log_->info("time in step functions: {:<14} {:8.1f} us per step on average", p.entry.name,
                p.wall_step_s / std::max<uint32_t>(end, 1) * 1e6);
-  if (!step_us_.empty()) {
-    std::sort(step_us_.begin(), step_us_.end());
-    log_->info("step times: median {:.1f} us, p99 {:.1f} us, max {:.1f} us over {} steps",
-               step_us_[step_us_.size() / 2], step_us_[static_cast<size_t>(step_us_.size() * 0.99)],
-               step_us_.back(), step_us_.size());
+  if (step_us_.n > 0) {
+    log_->info("step times: median {:.1f} us, p99 {:.1f} us, max {:.1f} us over {} steps", step_us_.quantile(0.5),
+               step_us_.quantile(0.99), step_us_.max_us, step_us_.n);
   }
   // Wait until every participant has left (so STOP reached them), at most 5 s.
   auto t_stop = Clock::now();

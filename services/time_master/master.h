@@ -60,7 +60,16 @@ class TimeMaster {
   bool stopping_ = false;
   uint64_t regrants_ = 0;
   int64_t max_lead_ = 0;  // largest (reported stamp - lowest reported stamp) seen
-  std::vector<float> step_us_;  // wall time per granted step
+  // Wall time per step, as a histogram of fixed size (a run of 10^6 steps must not grow
+  // the master): bins 1 % wide from 1 us to about 10^8 us.
+  struct StepHistogram {
+    static constexpr double kRatio = 1.01;
+    std::vector<uint64_t> bins = std::vector<uint64_t>(1900, 0);
+    uint64_t n = 0;
+    double max_us = 0.0;
+    void add(double us);
+    double quantile(double q) const;  // upper edge of the bin holding quantile q
+  } step_us_;
   std::chrono::steady_clock::time_point last_publish_;
 };
 
