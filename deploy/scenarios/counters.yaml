@@ -3,7 +3,7 @@
 name: counters
 description: three scripted test participants in strict lockstep (runtime check)
 seed: 3
-run: {dt_s: 0.01, duration_s: 20}
+run: {window_steps: 8, dt_s: 0.01, duration_s: 20}
 participants:
   - {name: counter-a, role: test}
   - {name: counter-b, role: test, test: {initial: 5}}

@@ -2,7 +2,7 @@
 name: initial-value-off
 description: "Paper Fig. 8 case: Strategy 1 from zero, small turbulence (first attempt misses by the bow-wave offset)"
 seed: 1
-run: {dt_s: 0.01, duration_s: 260}
+run: {window_steps: 8, dt_s: 0.01, duration_s: 260}
 atmosphere:
   turbulence: {level: small}
   wake: {enabled: true}

@@ -2,7 +2,7 @@
 name: initial-value-on
 description: "Strategy 1 with the pendulum initial value estimator (Eqs. 17-21), small turbulence: docks sooner"
 seed: 1
-run: {dt_s: 0.01, duration_s: 260}
+run: {window_steps: 8, dt_s: 0.01, duration_s: 260}
 atmosphere:
   turbulence: {level: small}
   wake: {enabled: true}

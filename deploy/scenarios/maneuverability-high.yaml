@@ -2,7 +2,7 @@
 name: maneuverability-high
 description: "F-16 with the high-bandwidth probe autopilot, Strategy 2, small turbulence"
 seed: 1
-run: {dt_s: 0.01, duration_s: 260}
+run: {window_steps: 8, dt_s: 0.01, duration_s: 260}
 atmosphere:
   turbulence: {level: small}
   wake: {enabled: true}

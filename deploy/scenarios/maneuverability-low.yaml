@@ -2,7 +2,7 @@
 name: maneuverability-low
 description: "F-16 with the low-bandwidth probe autopilot, Strategy 1, small turbulence"
 seed: 1
-run: {dt_s: 0.01, duration_s: 260}
+run: {window_steps: 8, dt_s: 0.01, duration_s: 260}
 atmosphere:
   turbulence: {level: small}
   wake: {enabled: true}

@@ -2,7 +2,7 @@
 name: maneuverability-medium
 description: "F-16 with the medium-bandwidth probe autopilot, Strategy 3, small turbulence"
 seed: 1
-run: {dt_s: 0.01, duration_s: 260}
+run: {window_steps: 8, dt_s: 0.01, duration_s: 260}
 atmosphere:
   turbulence: {level: small}
   wake: {enabled: true}

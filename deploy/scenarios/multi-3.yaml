@@ -9,7 +9,7 @@
 name: multi-3
 description: one tanker, centreline hose and two wing pods, three reduced receivers, 2 attempts each
 seed: 7
-run: {dt_s: 0.02, duration_s: 30}
+run: {window_steps: 8, dt_s: 0.02, duration_s: 30}
 atmosphere:
   turbulence: {level: light}
   wake: {enabled: true}

@@ -2,7 +2,7 @@
 name: no-turbulence
 description: "Still air (wake and bow wave only), Strategy 2: the repeatable disturbances alone"
 seed: 1
-run: {dt_s: 0.01, duration_s: 260}
+run: {window_steps: 8, dt_s: 0.01, duration_s: 260}
 atmosphere:
   turbulence: {level: none}
   wake: {enabled: true}

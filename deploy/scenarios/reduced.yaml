@@ -2,7 +2,7 @@
 name: reduced
 description: "Reduced receiver (paper Eq. 4: closed-loop probe response, offset d, bounded random w), Strategy 2, light turbulence"
 seed: 1
-run: {dt_s: 0.01, duration_s: 260}
+run: {window_steps: 8, dt_s: 0.01, duration_s: 260}
 atmosphere:
   turbulence: {level: light}
   wake: {enabled: true}

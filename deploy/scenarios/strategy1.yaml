@@ -2,7 +2,7 @@
 name: strategy1
 description: "ILC Strategy 1 (Eqs. 7-8, pure feed-forward aim), F-16 low maneuverability, small turbulence"
 seed: 1
-run: {dt_s: 0.01, duration_s: 260}
+run: {window_steps: 8, dt_s: 0.01, duration_s: 260}
 atmosphere:
   turbulence: {level: small}
   wake: {enabled: true}

@@ -2,7 +2,7 @@
 name: strategy2
 description: "ILC Strategy 2 (Eqs. 13-14, drogue tracking + learned offset), F-16 high maneuverability, small turbulence"
 seed: 1
-run: {dt_s: 0.01, duration_s: 260}
+run: {window_steps: 8, dt_s: 0.01, duration_s: 260}
 atmosphere:
   turbulence: {level: small}
   wake: {enabled: true}

@@ -2,7 +2,7 @@
 name: strategy3
 description: "ILC Strategy 3 (Eq. 16, fixed aim then tracking within x_a = 1 m), F-16 medium maneuverability, small turbulence"
 seed: 1
-run: {dt_s: 0.01, duration_s: 260}
+run: {window_steps: 8, dt_s: 0.01, duration_s: 260}
 atmosphere:
   turbulence: {level: small}
   wake: {enabled: true}
