@@ -193,6 +193,8 @@ def main():
     k.add_argument("scenario")
     b = sub.add_parser("bench", help="benchmarks (deploy/launcher/BENCH.md)")
     b.add_argument("what", choices=["lockstep", "federation", "campaign", "scaling", "scale", "soak"])
+    b.add_argument("--coupled", action="store_true",
+                   help="lockstep: participants exchange data every step (test mode counter) instead of idling")
     b.add_argument("--repeats", type=int, help="runs per figure, medians printed (default 3; campaign 2)")
     b.add_argument("--steps", type=int, help="lockstep: steps per run (3000); soak: steps (1000000)")
     b.add_argument("--duration", type=float,
@@ -251,7 +253,8 @@ def main():
             sys.exit(bench.campaign_bench(a.build, run_one, rep or 2, a.seeds, a.jobs, attempts=a.attempts))
         if a.what == "soak":
             sys.exit(bench.soak(a.build, a.steps or 1_000_000, a.in_process, a.window))
-        sys.exit(bench.lockstep(a.build, a.steps or 3000, a.secure, rep or 3, 8 if a.window is None else a.window))
+        sys.exit(bench.lockstep(a.build, a.steps or 3000, a.secure, rep or 3, 8 if a.window is None else a.window,
+                                "counter" if a.coupled else "idle"))
     if a.cmd == "replay":
         import replay
         sys.exit(replay.run(a.build, a.file, a.topics, a.replace, a.out, a.domain, run_one))

@@ -192,13 +192,14 @@ def _result(text, what):
     return (float(m.group(1)), float(m.group(2))) if m else (NAN, NAN)
 
 
-def _lockstep_run(build, n, steps, domain, scen_dir, window=None, security_dir=None):
-    """One aarsim lockstep run: aar-time-master + n idle test participants.
+def _lockstep_run(build, n, steps, domain, scen_dir, window=None, security_dir=None, mode="idle"):
+    """One aarsim lockstep run: aar-time-master + n test participants, idle (barrier only)
+    or coupled (mode counter: each reads every other's TestSignal stamped k every step).
 
     Returns {median_us, p99_us, mean_us (wall / steps), ok, why}."""
-    tag = f"{'secure' if security_dir else 'plain'}-w{window or 1}"
+    tag = f"{'secure' if security_dir else 'plain'}-w{window or 1}-{mode}"
     scen = Path(scen_dir) / f"bench-{n}-{tag}.yaml"
-    parts = "".join(f"  - {{name: w{i + 1}, role: test, test: {{mode: idle}}}}\n" for i in range(n))
+    parts = "".join(f"  - {{name: w{i + 1}, role: test, test: {{mode: {mode}}}}}\n" for i in range(n))
     sec = f"security: {{enabled: true, dir: {security_dir}}}\n" if security_dir else ""
     win = f", window_steps: {window}" if window else ""
     scen.write_text(f"name: bench\nrun: {{dt_s: 0.01, duration_s: {steps / 100.0}, domain: {domain}, "
@@ -277,7 +278,7 @@ def lockstep_secure(build, steps):
     return finish("lockstep --secure", [f"run with {b} gave no figure" for b in bad], 2 * len(rows))
 
 
-def lockstep(build, steps, secure=False, repeats=3, window=8):
+def lockstep(build, steps, secure=False, repeats=3, window=8, mode="idle"):
     m = missing(build, ["aar-bench-barrier", "aar-test-participant", "aar-time-master", "aar-scenario"])
     if m:
         print(f"aar bench lockstep: {m}", file=sys.stderr)
@@ -334,13 +335,13 @@ def lockstep(build, steps, secure=False, repeats=3, window=8):
                 bare[n].append(b)
 
                 total += 1
-                res = _lockstep_run(build, n, steps, dom + 1, d)
+                res = _lockstep_run(build, n, steps, dom + 1, d, mode=mode)
                 if not res["ok"]:
                     failures.append(f"{res['why']} (repeat {rep + 1})")
                 lock[n].append(res)
                 if use_w:
                     total += 1
-                    res = _lockstep_run(build, n, steps, dom + 2, d, window=use_w)
+                    res = _lockstep_run(build, n, steps, dom + 2, d, window=use_w, mode=mode)
                     if not res["ok"]:
                         failures.append(f"{res['why']} (repeat {rep + 1})")
                     win[n].append(res)
@@ -349,7 +350,9 @@ def lockstep(build, steps, secure=False, repeats=3, window=8):
                      + " us/step (median)")
 
     print(f"lockstep barrier, {steps} steps per run, {repeats} repeat(s); median over repeats of each run's "
-          f"median (p99) microseconds per step")
+          f"median (p99) microseconds per step; aarsim participants "
+          + ("coupled (each reads every other's sample stamped k every step)" if mode != "idle" else
+             "idle (barrier only; --coupled for data exchange)"))
     print(f"{'workers':>7} | {'threads':>15} | {'Fast DDS bare':>15} | {'aarsim lockstep':>15} | {'steps/s':>7} | "
           f"{'lockstep/bare':>13} | {'per repeat':>11} | target <= 1.2")
     for n in counts:
