@@ -787,7 +787,7 @@ def scale(build, duration_s, run_one, counts=(1, 2, 4, 8), repeats=3):
                 if not ok:
                     kept = keep_failed(run_dir, f"scaling-{n}") if run_dir else None
                     failures.append(f"{n} receivers, repeat {rep + 1}: exit {code} (run folder kept in {kept})")
-                per[n].append({"ok": ok, "wall": run.get("wall_s", NAN) / sim, "cpu": sum(cpu.values()) / sim,
+                per[n].append({"ok": ok, "wall": run.get("wall_s", NAN) / sim, "cpu": sum(v for k, v in cpu.items() if k != "time-master") / sim,
                                "tanker": cpu.get("tanker", NAN) / sim, "atmo": cpu.get("atmosphere", NAN) / sim,
                                "chain": chain / sim, "sps": run.get("steps_per_s", NAN)})
                 note(f"repeat {rep + 1}/{repeats}, {n} receivers: {'ok' if ok else f'exit {code}'}, "

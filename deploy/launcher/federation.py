@@ -166,11 +166,16 @@ class Federation:
                     self.abort_reason = line.split("ABORT:", 1)[1].strip()
                 if "roster incomplete" in line:
                     self.abort_reason = line.split("error:", 1)[-1].strip()
-            mp.wait()
+            # Reap it with its resource usage (Popen.wait() would discard the rusage).
+            code, ru = self._reap(mp, float("inf"))
+            if ru is not None:
+                self.master_cpu_s = ru.ru_utime + ru.ru_stime
             if self.show_progress and sys.stderr.isatty():
                 sys.stderr.write("\n")
         codes = {}
         self.cpu_s = {}
+        if getattr(self, "master_cpu_s", None) is not None:
+            self.cpu_s[master_names[0]] = self.master_cpu_s
         # Without the master here (--host of another host's part) the run lasts as long
         # as the master elsewhere says: wait without a deadline.
         deadline = time.monotonic() + 10.0 if master_names else float("inf")
