@@ -43,52 +43,43 @@ TEST(InProcess, CountersMatchTheDistributedRunBitForBit) {
   }
 }
 
-TEST(InProcess, PhysicsFederationMatchesTheDistributedRunBitForBit) {
-  TempDir dir("inproc-physics");
-  // All six services, reduced receiver, light turbulence, bow wave and wake: 12 s with
-  // the first observation early so the approach starts inside the run.
+// All six services, reduced receiver, light turbulence, bow wave and wake: 12 s with the
+// first observation early so the approach starts inside the run. Runs them as a
+// federation and as the composition; their truth and history files must be equal.
+// Returns the master's log of the federation ("" if a run failed).
+std::string expect_physics_federation_matches_composition(const std::string& tag, int domain,
+                                                          const std::string& run_extra) {
+  TempDir dir(tag);
   auto scen = dir.write("s.yaml",
-                        "name: inproc-physics\nseed: 9\nrun: {dt_s: 0.01, duration_s: 12, domain: 121}\n"
-                        "atmosphere: {turbulence: {level: light}}\n"
-                        "receivers:\n  - {id: 1, drogue: 1, model: reduced, start_d_m: [-5, 0, 0],\n"
-                        "     guidance: {strategy: 2, attempts: 1, start_s: 1, observe_s: 2}}\n");
-  ASSERT_EQ(run_distributed(scen, dir.str() + "/dist",
-                            {"atmosphere", "aar-atmosphere", "tanker", "aar-tanker", "receiver-1", "aar-receiver",
-                             "sensor-1", "aar-sensor", "guidance-1", "aar-guidance"}),
-            0);
+                        "name: inproc-physics\nseed: 9\nrun: {dt_s: 0.01, duration_s: 12, domain: " +
+                            std::to_string(domain) + run_extra + "}\n"
+                            "atmosphere: {turbulence: {level: light}}\n"
+                            "receivers:\n  - {id: 1, drogue: 1, model: reduced, start_d_m: [-5, 0, 0],\n"
+                            "     guidance: {strategy: 2, attempts: 1, start_s: 1, observe_s: 2}}\n");
+  const int dist = run_distributed(scen, dir.str() + "/dist",
+                                   {"atmosphere", "aar-atmosphere", "tanker", "aar-tanker", "receiver-1",
+                                    "aar-receiver", "sensor-1", "aar-sensor", "guidance-1", "aar-guidance"});
+  EXPECT_EQ(dist, 0) << "the federation failed";
   auto p = aar::test::spawn({bin("aar-federation"), "--scenario", scen, "--run-dir", dir.str() + "/inproc"},
                             dir.str() + "/inproc.out");
-  ASSERT_EQ(p.wait(120), 0) << p.output();
+  const int inproc = p.wait(120);
+  EXPECT_EQ(inproc, 0) << p.output();
+  if (dist != 0 || inproc != 0) return "";
   for (const char* f : {"truth-1.csv", "history-1.csv"}) {
     auto d = read_file(dir.path() / "dist" / f);
-    ASSERT_GT(d.size(), 1000u) << f;
-    EXPECT_EQ(d, read_file(dir.path() / "inproc" / f)) << f << " differs between the federation and the composition";
+    EXPECT_GT(d.size(), 1000u) << f;
+    EXPECT_EQ(d, read_file(dir.path() / "inproc" / f)) << f << " differs between the federation (" << run_extra
+                                                            << ") and the composition";
   }
+  return read_file(dir.path() / "dist" / "time-master.log");
+}
+
+TEST(InProcess, PhysicsFederationMatchesTheDistributedRunBitForBit) {
+  expect_physics_federation_matches_composition("inproc-physics", 121, "");
 }
 
 TEST(InProcess, WindowModeFederationMatchesTheCompositionBitForBit) {
-  TempDir dir("inproc-window");
-  // The physics federation of the test above with run.window_steps 8: participants run
-  // up to 8 steps ahead of the slowest; the results must not change by a bit.
-  auto scen = dir.write("s.yaml",
-                        "name: inproc-physics\nseed: 9\nrun: {dt_s: 0.01, duration_s: 12, domain: 122, "
-                        "window_steps: 8}\n"
-                        "atmosphere: {turbulence: {level: light}}\n"
-                        "receivers:\n  - {id: 1, drogue: 1, model: reduced, start_d_m: [-5, 0, 0],\n"
-                        "     guidance: {strategy: 2, attempts: 1, start_s: 1, observe_s: 2}}\n");
-  ASSERT_EQ(run_distributed(scen, dir.str() + "/dist",
-                            {"atmosphere", "aar-atmosphere", "tanker", "aar-tanker", "receiver-1", "aar-receiver",
-                             "sensor-1", "aar-sensor", "guidance-1", "aar-guidance"}),
-            0);
-  auto p = aar::test::spawn({bin("aar-federation"), "--scenario", scen, "--run-dir", dir.str() + "/inproc"},
-                            dir.str() + "/inproc.out");
-  ASSERT_EQ(p.wait(120), 0) << p.output();
-  for (const char* f : {"truth-1.csv", "history-1.csv"}) {
-    auto d = read_file(dir.path() / "dist" / f);
-    ASSERT_GT(d.size(), 1000u) << f;
-    EXPECT_EQ(d, read_file(dir.path() / "inproc" / f)) << f << " differs between the window-mode federation and "
-                                                            "the composition";
-  }
-  auto log = read_file(dir.path() / "dist" / "time-master.log");
+  // Participants run up to 8 steps ahead of the slowest; the results must not change.
+  auto log = expect_physics_federation_matches_composition("inproc-window", 122, ", window_steps: 8");
   EXPECT_NE(log.find("window: 8 step(s)"), std::string::npos) << log;
 }
