@@ -160,6 +160,17 @@ def schema_has(build, key):
     return re.search(rf"(^|\W){re.escape(key)}(\W|$)", _schema_cache[build], re.M) is not None
 
 
+def _wait_codes(procs, timeout=30):
+    """Exit codes of processes that should be ending now ("hung" for one that does not)."""
+    codes = []
+    for p in procs:
+        try:
+            codes.append(p.wait(timeout=timeout))
+        except subprocess.TimeoutExpired:
+            codes.append("hung")
+    return codes
+
+
 def _stop(procs):
     for p in procs:
         if p.poll() is None:
@@ -220,12 +231,7 @@ def _lockstep_run(build, n, steps, domain, scen_dir, window=None, security_dir=N
         except subprocess.TimeoutExpired:
             res["why"] = f"lockstep {n} workers W={window or 1}: time master timed out"
             return res
-        codes = []
-        for p in ps:
-            try:
-                codes.append(p.wait(timeout=30))
-            except subprocess.TimeoutExpired:
-                codes.append("hung")
+        codes = _wait_codes(ps)
         out = m.stdout + m.stderr
         mm = re.search(r"step times: median ([0-9.]+) us, p99 ([0-9.]+) us", out)
         ss = federation.SUMMARY_RE.search(out)
@@ -317,12 +323,7 @@ def lockstep(build, steps, secure=False, repeats=3, window=8, mode="idle"):
                 try:
                     r = subprocess.run([_bin(build, "aar-bench-barrier"), "dds-master", str(n), str(steps), str(dom)],
                                        capture_output=True, text=True, timeout=max(600, steps * 0.05))
-                    codes = []
-                    for w in workers:
-                        try:
-                            codes.append(w.wait(timeout=30))
-                        except subprocess.TimeoutExpired:
-                            codes.append("hung")
+                    codes = _wait_codes(workers)
                     b = _result(r.stdout, "dds-bare")
                     if r.returncode != 0 or any(c != 0 for c in codes) or not math.isfinite(b[0]):
                         failures.append(f"bare Fast DDS barrier, {n} workers, repeat {rep + 1}: master exit "
