@@ -82,7 +82,7 @@ struct RunResult {
   std::string logs;  // every <name>.log of the run, concatenated
 };
 
-RunResult run_federation(const std::string& scen, const fs::path& run_dir) {
+RunResult run_federation_once(const std::string& scen, const fs::path& run_dir) {
   fs::create_directories(run_dir);
   std::vector<Process> ps;
   for (const auto& n : kCounters) {
@@ -98,6 +98,20 @@ RunResult run_federation(const std::string& scen, const fs::path& run_dir) {
   for (const auto& n : kCounters) r.traces[n] = read_file(run_dir / (n + ".trace"));
   for (const auto& e : fs::directory_iterator(run_dir))
     if (e.path().extension() == ".log") r.logs += read_file(e.path());
+  return r;
+}
+
+// Fast DDS 2.9.1 now and then leaves one pair of secure participants without a
+// completed handshake (deploy/security/README.md); their samples never flow and the run
+// stops at INIT. Such a run is flown once more (the logs of both are kept, so what the
+// first saw of a rogue still counts); a failure that persists still fails the test.
+RunResult run_federation(const std::string& scen, const fs::path& run_dir) {
+  RunResult r = run_federation_once(scen, run_dir);
+  if (r.master == 0 || r.logs.find("step 0 missed its deadline") == std::string::npos) return r;
+  std::printf("secure run stopped at INIT (a handshake never completed, Fast DDS 2.9.1): flown again\n");
+  const std::string first = r.logs;
+  r = run_federation_once(scen, run_dir.string() + "-again");
+  r.logs = first + r.logs;
   return r;
 }
 
