@@ -23,7 +23,7 @@
 namespace {
 std::map<std::string, aar::NodeFactory> roles() {
 #ifdef AAR_HAVE_ROLES
-  return aar::all_roles();
+  return aar::federation::all_roles();
 #else
   return {};
 #endif

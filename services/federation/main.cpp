@@ -3,4 +3,4 @@
 //   aar-federation --scenario FILE [--run-dir DIR] [--quiet]
 #include "roles.h"
 
-int main(int argc, char** argv) { return aar::run_in_process(argc, argv, aar::in_process_roles()); }
+int main(int argc, char** argv) { return aar::run_in_process(argc, argv, aar::federation::in_process_roles()); }

@@ -9,12 +9,12 @@
 #include "../tanker/node.h"
 #include "../test_participant/node.h"
 
-namespace aar {
+namespace aar::federation {
 
 std::map<std::string, NodeFactory> in_process_roles() {
   return {
       {"atmosphere", [] { return std::make_unique<atmosphere::AtmosphereNode>(); }},
-      {"tanker", [] { return std::make_unique<TankerNode>(); }},
+      {"tanker", [] { return std::make_unique<tanker::TankerNode>(); }},
       {"receiver", [] { return std::make_unique<receiver::ReceiverNode>(); }},
       {"sensor", [] { return std::make_unique<sensor::SensorNode>(); }},
       {"guidance", [] { return std::make_unique<guidance::GuidanceNode>(); }},
@@ -24,9 +24,9 @@ std::map<std::string, NodeFactory> in_process_roles() {
 
 std::map<std::string, NodeFactory> all_roles() {
   auto r = in_process_roles();
-  r["recorder"] = [] { return std::make_unique<rec::RecorderNode>(); };
+  r["recorder"] = [] { return std::make_unique<recorder::RecorderNode>(); };
   r["replay"] = [] { return std::make_unique<replay::ReplayNode>(); };
   return r;
 }
 
-}  // namespace aar
+}  // namespace aar::federation

@@ -6,7 +6,7 @@
 
 #include "aar/node.h"
 
-namespace aar {
+namespace aar::federation {
 
 /// Roles an in-process composition can hold (the physics services and the test
 /// participant).
@@ -14,4 +14,4 @@ std::map<std::string, NodeFactory> in_process_roles();
 /// Every role this build has a node for (adds the recorder and the replay).
 std::map<std::string, NodeFactory> all_roles();
 
-}  // namespace aar
+}  // namespace aar::federation

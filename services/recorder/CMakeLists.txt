@@ -14,7 +14,7 @@ math(EXPR _aar_idl_size "${_aar_idl_len} / 2")
 string(REGEX REPLACE "([0-9a-f][0-9a-f])" "0x\\1," _aar_idl_bytes "${_aar_idl_hex}")
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/aar_idl_text.cpp.in
   "// Generated from idl/aar.idl by services/recorder/CMakeLists.txt.\n"
-  "namespace aar::rec {\n"
+  "namespace aar::recorder {\n"
   "extern const unsigned char kAarIdl[] = {${_aar_idl_bytes} 0x00};\n"
   "extern const unsigned long kAarIdlSize = ${_aar_idl_size};\n"
   "}\n")

@@ -37,7 +37,7 @@
 
 namespace {
 
-using aar::mcap::McapError;
+using aar::recorder::mcap::McapError;
 using ojson = nlohmann::ordered_json;
 
 const char* kUsage =
@@ -50,8 +50,8 @@ struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-aar::mcap::ScanResult scan(const std::string& file, const std::set<std::string>& topics = {}) {
-  auto r = aar::mcap::scan_file(file, [&](const aar::mcap::Channel& c) { return topics.empty() || topics.count(c.topic); });
+aar::recorder::mcap::ScanResult scan(const std::string& file, const std::set<std::string>& topics = {}) {
+  auto r = aar::recorder::mcap::scan_file(file, [&](const aar::recorder::mcap::Channel& c) { return topics.empty() || topics.count(c.topic); });
   if (!r.complete) std::cerr << "aar-mcap: " << file << ": incomplete recording (" << r.stopped << "); read its " << r.chunks
                              << " complete chunks\n";
   return r;
@@ -61,7 +61,7 @@ std::set<std::string> topic_set(const std::string& list) {
   std::set<std::string> out;
   if (list.empty()) return out;
   try {
-    for (auto& t : aar::rec::split_topics(list, "--topics")) out.insert(t);
+    for (auto& t : aar::recorder::split_topics(list, "--topics")) out.insert(t);
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
   }
@@ -72,9 +72,9 @@ std::set<std::string> topic_set(const std::string& list) {
 using Decoder = std::function<bool(const std::vector<uint8_t>&, ojson&)>;
 std::map<std::string, Decoder> decoders() {
   std::map<std::string, Decoder> out;
-  aar::rec::for_each_data_type([&](auto tag) {
+  aar::recorder::for_each_data_type([&](auto tag) {
     using T = typename decltype(tag)::type;
-    auto codec = std::make_shared<aar::rec::CdrCodec<T>>();
+    auto codec = std::make_shared<aar::recorder::CdrCodec<T>>();
     out[aar::TopicTraits<T>::name] = [codec](const std::vector<uint8_t>& data, ojson& j) {
       T s;
       if (!codec->decode(data.data(), data.size(), s)) return false;
@@ -204,7 +204,7 @@ int for_each_decoded(const std::string& file, const std::set<std::string>& topic
 }
 
 int export_json(const std::string& file, const std::set<std::string>& topics) {
-  return for_each_decoded(file, topics, [](const std::string& topic, const aar::mcap::Message& m, const ojson& data) {
+  return for_each_decoded(file, topics, [](const std::string& topic, const aar::recorder::mcap::Message& m, const ojson& data) {
     ojson j;
     j["topic"] = topic;
     j["log_time_ns"] = m.log_time;
@@ -221,7 +221,7 @@ int export_csv(const std::string& file, const std::string& dir, const std::set<s
     std::vector<std::vector<std::pair<size_t, std::string>>> rows;
   };
   std::map<std::string, Table> tables;
-  int rc = for_each_decoded(file, topics, [&](const std::string& topic, const aar::mcap::Message& m, const ojson& data) {
+  int rc = for_each_decoded(file, topics, [&](const std::string& topic, const aar::recorder::mcap::Message& m, const ojson& data) {
     std::vector<std::pair<std::string, std::string>> flat{{"log_time_ns", std::to_string(m.log_time)}};
     flatten(data, "", flat);
     Table& t = tables[topic];

@@ -7,7 +7,7 @@
 
 #include "record_types.h"
 
-namespace aar::rec {
+namespace aar::recorder {
 
 namespace {
 
@@ -277,4 +277,4 @@ void RecorderNode::finish(NodeContext& ctx, bool completed) {
            steps_ ? busy_s_ / steps_ * 1e6 : 0.0, max_step_s_ * 1e6);
 }
 
-}  // namespace aar::rec
+}  // namespace aar::recorder

@@ -40,7 +40,7 @@
 #include "aar/node.h"
 #include "mcap.h"
 
-namespace aar::rec {
+namespace aar::recorder {
 
 /// Topics and keys a roster publishes: topic -> keys expected every step.
 /// `optional` receives the topics published now and then (DockingEvent).
@@ -83,4 +83,4 @@ class RecorderNode : public Node {
   uint64_t steps_ = 0;
 };
 
-}  // namespace aar::rec
+}  // namespace aar::recorder

@@ -14,7 +14,7 @@
 #include "aar/topics.h"
 #include "aarPubSubTypes.h"  // the CDR codecs (topics.h only names them)
 
-namespace aar::rec {
+namespace aar::recorder {
 
 template <class T>
 struct Tag {
@@ -78,4 +78,4 @@ class CdrCodec {
 /// MCAP timestamps: simulation time in nanoseconds.
 inline uint64_t sim_time_ns(double t_s) { return t_s <= 0 ? 0 : static_cast<uint64_t>(std::llround(t_s * 1e9)); }
 
-}  // namespace aar::rec
+}  // namespace aar::recorder

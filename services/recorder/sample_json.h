@@ -7,6 +7,8 @@
 // idl/aar.idl member by member; tests/recorder (McapTool.*) compares every decoded field
 // with the independent Node.js decoder's, which reads only the IDL embedded in the file,
 // so a field added to the IDL and not here fails that test.
+// In aar::msg, not aar::recorder (the one exception to the README's namespace rule):
+// nlohmann::json finds to_json by argument-dependent lookup in the type's namespace.
 #include <nlohmann/json.hpp>
 
 #include "aar/topics.h"

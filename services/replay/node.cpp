@@ -16,7 +16,7 @@ class TypedStream : public ReplayNode::Stream {
  public:
   explicit TypedStream(Output<T>& out) : out_(out) { topic = TopicTraits<T>::name; }
   /// Decodes a recorded message; throws naming the file and position if it is not a T.
-  void add(const mcap::Message& m, const std::string& file) {
+  void add(const recorder::mcap::Message& m, const std::string& file) {
     T s;
     if (!codec_.decode(m.data.data(), m.data.size(), s))
       throw ScenarioError(file + ": message " + std::to_string(m.sequence) + " on " + topic +
@@ -37,7 +37,7 @@ class TypedStream : public ReplayNode::Stream {
 
  private:
   Output<T>& out_;
-  rec::CdrCodec<T> codec_;
+  recorder::CdrCodec<T> codec_;
   std::map<uint32_t, std::vector<T>> by_stamp_;
 };
 
@@ -51,12 +51,12 @@ void ReplayNode::declare(NodeContext& ctx) {
   const Scenario& sc = ctx.scenario();
   std::vector<std::string> topics;
   try {
-    topics = rec::split_topics(sc.get<std::string>("recorder.replay_topics"), sc.origin() + ": recorder.replay_topics");
+    topics = recorder::split_topics(sc.get<std::string>("recorder.replay_topics"), sc.origin() + ": recorder.replay_topics");
   } catch (const std::invalid_argument& e) {
     throw ScenarioError(e.what());
   }
   const std::set<std::string> wanted(topics.begin(), topics.end());
-  rec::for_each_data_type([&](auto tag) {
+  recorder::for_each_data_type([&](auto tag) {
     using T = typename decltype(tag)::type;
     if (wanted.count(TopicTraits<T>::name)) ctx.output<T>().produces_any();
   });
@@ -70,7 +70,7 @@ void ReplayNode::configure(NodeContext& ctx) {
     throw ScenarioError(sc.origin() + ": key 'recorder.replay_file': empty; name the .mcap recording to replay");
   std::vector<std::string> topics;
   try {
-    topics = rec::split_topics(sc.get<std::string>("recorder.replay_topics"), sc.origin() + ": recorder.replay_topics");
+    topics = recorder::split_topics(sc.get<std::string>("recorder.replay_topics"), sc.origin() + ": recorder.replay_topics");
   } catch (const std::invalid_argument& e) {
     throw ScenarioError(e.what());
   }
@@ -78,10 +78,10 @@ void ReplayNode::configure(NodeContext& ctx) {
     throw ScenarioError(sc.origin() + ": key 'recorder.replay_topics': empty; list the topics to publish, e.g. "
                         "aar/RelativeMeasurement");
   const std::set<std::string> wanted(topics.begin(), topics.end());
-  mcap::ScanResult rec;
+  recorder::mcap::ScanResult rec;
   try {
-    rec = mcap::scan_file(file_, [&](const mcap::Channel& c) { return wanted.count(c.topic) > 0; });
-  } catch (const mcap::McapError& e) {
+    rec = recorder::mcap::scan_file(file_, [&](const recorder::mcap::Channel& c) { return wanted.count(c.topic) > 0; });
+  } catch (const recorder::mcap::McapError& e) {
     throw ScenarioError(sc.origin() + ": recorder.replay_file: " + e.what());
   }
   if (!rec.complete)
@@ -114,15 +114,15 @@ void ReplayNode::configure(NodeContext& ctx) {
     if (!found) throw ScenarioError(sc.origin() + ": recorder.replay_topics: " + file_ + " has no channel " + topic);
   }
 
-  std::map<std::string, std::function<void(const mcap::Message&)>> sink;
+  std::map<std::string, std::function<void(const recorder::mcap::Message&)>> sink;
   std::string summary;
-  rec::for_each_data_type([&](auto tag) {
+  recorder::for_each_data_type([&](auto tag) {
     using T = typename decltype(tag)::type;
     const std::string topic = TopicTraits<T>::name;
     if (!wanted.count(topic)) return;
     auto stream = std::make_unique<TypedStream<T>>(ctx.output<T>());
     auto* raw = stream.get();
-    sink[topic] = [raw, this](const mcap::Message& m) { raw->add(m, file_); };
+    sink[topic] = [raw, this](const recorder::mcap::Message& m) { raw->add(m, file_); };
     streams_.push_back(std::move(stream));
   });
   for (const auto& m : rec.messages) {

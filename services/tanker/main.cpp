@@ -2,5 +2,5 @@
 #include "node.h"
 
 int main(int argc, char** argv) {
-  return aar::run_node(argc, argv, "tanker", [] { return std::make_unique<aar::TankerNode>(); });
+  return aar::run_node(argc, argv, "tanker", [] { return std::make_unique<aar::tanker::TankerNode>(); });
 }

@@ -14,7 +14,7 @@
 #include "aar/physics/bow_wave.h"
 #include "aar/physics/isa.h"
 
-namespace aar {
+namespace aar::tanker {
 
 using Eigen::Vector3d;
 
@@ -27,10 +27,10 @@ std::string fmt3(const Vector3d& v) {
   return o.str();
 }
 
-tanker::Integrator integrator_from(const std::string& s) {
-  if (s == "bdf") return tanker::Integrator::Bdf;
-  if (s == "adams_newton") return tanker::Integrator::Adams;
-  return tanker::Integrator::AdamsFixedPoint;
+Integrator integrator_from(const std::string& s) {
+  if (s == "bdf") return Integrator::Bdf;
+  if (s == "adams_newton") return Integrator::Adams;
+  return Integrator::AdamsFixedPoint;
 }
 
 }  // namespace
@@ -68,7 +68,7 @@ void TankerNode::configure(NodeContext& ctx) {
   const auto method = integrator_from(sc.get<std::string>("tanker.integrator"));
 
   const physics::IsaState atm = physics::isa(altitude_);
-  tanker::FlightCondition cond;
+  FlightCondition cond;
   cond.speed_mps = speed_;
   cond.density_kgpm3 = atm.density;
   cond.viscosity_pas = physics::dynamic_viscosity(atm.temperature);
@@ -77,7 +77,7 @@ void TankerNode::configure(NodeContext& ctx) {
 
   for (uint16_t id : sc.drogue_ids()) {
     const std::string k = "tanker.drogues[" + std::to_string(sc.drogue_index(id)) + "].";
-    tanker::HoseParams p;
+    HoseParams p;
     p.links = sc.get<int>(k + "links");
     p.hose_length_m = sc.get<double>(k + "hose_length_m");
     p.line_density_kgpm = sc.get<double>(k + "hose_line_density_kgpm");
@@ -91,7 +91,7 @@ void TankerNode::configure(NodeContext& ctx) {
     d.id = id;
     d.mount_T = scenario_vec3(sc, k + "mount_m");
     try {
-      d.model = std::make_unique<tanker::HoseModel>(p, cond, d.mount_T, rtol, atol, method);
+      d.model = std::make_unique<HoseModel>(p, cond, d.mount_T, rtol, atol, method);
       d.model->set_rate_tolerance(rate_atol);
     } catch (const std::invalid_argument& e) {
       throw ScenarioError(sc.origin() + ": " + k + "*: " + e.what());
@@ -114,11 +114,11 @@ void TankerNode::initialize(NodeContext& ctx) {
   for (auto& d : drogues_) {
     // Undisturbed equilibrium in still air: the drogue frame's origin (paper section 2.1;
     // README "Architecture", Frames).
-    const Eigen::VectorXd x0 = d.model->equilibrium(tanker::HoseInputs{});
+    const Eigen::VectorXd x0 = d.model->equilibrium(HoseInputs{});
     d.model->set_state(x0, 0.0);
     d.origin_T = d.model->positions(x0).back();
     d.equilibrium_angle = d.model->chord_angle(x0);
-    const auto snap = d.model->snapshot(tanker::HoseInputs{});
+    const auto snap = d.model->snapshot(HoseInputs{});
     ctx.log().info("drogue {}: equilibrium chord angle {:.3f} deg, drogue at {} m from the mount "
                    "(tanker axes), mount tension {:.1f} N, receiver {}",
                    d.id, d.equilibrium_angle * 180.0 / M_PI, fmt3(d.origin_T - d.mount_T),
@@ -146,7 +146,7 @@ void TankerNode::step(NodeContext& ctx, const StepInfo& s) {
       throw InputError("WindSample(BODY_DROGUE, " + std::to_string(d.id) + ") stamped " +
                        std::to_string(s.k) + " has no points; the atmosphere must send at least one");
     }
-    tanker::HoseInputs in;
+    HoseInputs in;
     for (size_t i = 0; i < ws.points().size(); ++i) {
       const Vector3d w = from_msg(ws.points()[i].wind_ned());
       if (!w.allFinite() || w.norm() > max_wind_) {
@@ -209,7 +209,7 @@ void TankerNode::step(NodeContext& ctx, const StepInfo& s) {
         if (d.contact.update(s.t, tip_T, fb_T, p_before.back())) {
           ctx.log().info("drogue {}: {}", d.id, d.contact.event());
         }
-        tanker::set_contact_inputs(d.contact, bow_wave_, bow_scale_, fb_T, tanker::body_to_ned(euler), tip_T,
+        set_contact_inputs(d.contact, bow_wave_, bow_scale_, fb_T, body_to_ned(euler), tip_T,
                                    tip_v - Vector3d(speed_, 0.0, 0.0), s.t, in);
       }
     }
@@ -245,8 +245,8 @@ void TankerNode::publish(NodeContext& /*ctx*/, double t_out) {
   ts.airspeed(speed_);
   tanker_out_->write(ts);
   for (auto& d : drogues_) {
-    tanker::HoseInputs none;
-    const tanker::HoseSnapshot snap = d.model->snapshot(none);
+    HoseInputs none;
+    const HoseSnapshot snap = d.model->snapshot(none);
     const Vector3d p = snap.p_T.back(), v = snap.v_T.back();
     const double tension = snap.tension_N.front();
     if (!p.allFinite() || !v.allFinite() || !std::isfinite(tension)) {
@@ -310,4 +310,4 @@ void TankerNode::finish(NodeContext& ctx, bool completed) {
   }
 }
 
-}  // namespace aar
+}  // namespace aar::tanker

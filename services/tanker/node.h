@@ -27,7 +27,7 @@
 #include "contact.h"
 #include "hose_model.h"
 
-namespace aar {
+namespace aar::tanker {
 
 class TankerNode : public Node {
  public:
@@ -41,12 +41,12 @@ class TankerNode : public Node {
   struct Drogue {
     uint16_t id = 0;
     uint16_t receiver_id = 0;  // 0: no receiver behind this drogue
-    std::unique_ptr<tanker::HoseModel> model;
+    std::unique_ptr<HoseModel> model;
     Eigen::Vector3d mount_T;
     Eigen::Vector3d origin_T;  // undisturbed equilibrium of the drogue centre
     double equilibrium_angle = 0.0;
     Eigen::Vector3d last_bow_T = Eigen::Vector3d::Zero();
-    tanker::ContactTracker contact;
+    ContactTracker contact;
     bool receiver_lost = false;
   };
   Input<msg::WindSample>* wind_in_ = nullptr;
@@ -66,4 +66,4 @@ class TankerNode : public Node {
   void publish(NodeContext& ctx, double t_out);
 };
 
-}  // namespace aar
+}  // namespace aar::tanker

@@ -15,7 +15,7 @@
 
 #include "aar/exit_codes.h"
 
-namespace aar {
+namespace aar::time_master {
 
 using Clock = std::chrono::steady_clock;
 
@@ -281,4 +281,4 @@ int TimeMaster::run() {
   return exit_code::ok;
 }
 
-}  // namespace aar
+}  // namespace aar::time_master

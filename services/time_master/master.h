@@ -19,7 +19,7 @@
 #include "aar/run_record.h"
 #include "aar/scenario.h"
 
-namespace aar {
+namespace aar::time_master {
 
 /// The DDS driver of the time master: Join and StepDone readers, the Tick writer, the
 /// liveliness watch, logs and statistics; every protocol decision is lockstep::Master's.
@@ -69,4 +69,4 @@ class TimeMaster {
   std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
 };
 
-}  // namespace aar
+}  // namespace aar::time_master

@@ -5,4 +5,6 @@
 #include "aar/node.h"
 #include "aar/wiring.h"
 
-int aar_node_api_probe() { return 0; }
+namespace aar::test {
+int node_api_probe() { return 0; }
+}  // namespace aar::test

@@ -14,9 +14,9 @@
 #include "aar/lockstep.h"
 #include "aar/wiring.h"
 
-namespace aar {
 namespace {
 
+using namespace aar;
 using lockstep::Master;
 using lockstep::Participant;
 
@@ -569,4 +569,3 @@ TEST(LockstepCore, WiringCheckNamesAnInputNobodyProduces) {
 }
 
 }  // namespace
-}  // namespace aar

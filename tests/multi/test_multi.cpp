@@ -94,7 +94,7 @@ nlohmann::json summary_of(const fs::path& run) { return nlohmann::json::parse(re
 // Every recorded message as (topic, sim time, bytes), sorted: the samples of a run.
 using Sample = std::tuple<std::string, uint64_t, std::vector<uint8_t>>;
 std::vector<Sample> recorded(const fs::path& run) {
-  const auto r = aar::mcap::scan_file(run / "recording.mcap");
+  const auto r = aar::recorder::mcap::scan_file(run / "recording.mcap");
   std::vector<Sample> v;
   for (const auto& m : r.messages) v.emplace_back(r.channels.at(m.channel_id).topic, m.log_time, m.data);
   std::sort(v.begin(), v.end());
@@ -103,9 +103,9 @@ std::vector<Sample> recorded(const fs::path& run) {
 
 // DrogueState of each drogue per step, decoded from the recording.
 std::map<int, std::map<uint32_t, aar::msg::DrogueState>> drogues_of(const fs::path& run) {
-  const auto r = aar::mcap::scan_file(run / "recording.mcap",
-                                      [](const aar::mcap::Channel& c) { return c.topic == "aar/DrogueState"; });
-  aar::rec::CdrCodec<aar::msg::DrogueState> codec;
+  const auto r = aar::recorder::mcap::scan_file(run / "recording.mcap",
+                                      [](const aar::recorder::mcap::Channel& c) { return c.topic == "aar/DrogueState"; });
+  aar::recorder::CdrCodec<aar::msg::DrogueState> codec;
   std::map<int, std::map<uint32_t, aar::msg::DrogueState>> out;
   for (const auto& m : r.messages) {
     aar::msg::DrogueState d;

@@ -219,7 +219,7 @@ TEST(RecorderFaults, KilledRecorderLeavesEveryCompleteChunkReadable) {
   uint32_t chunks = 0;
   for (int i = 0; i < 600 && chunks < 3; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    if (fs::exists(file)) chunks = aar::mcap::scan_file(file).chunks;
+    if (fs::exists(file)) chunks = aar::recorder::mcap::scan_file(file).chunks;
   }
   ASSERT_GE(chunks, 3u) << logs_of(run);
   ps[3].kill(SIGKILL);
@@ -240,7 +240,7 @@ TEST(RecorderFaults, KilledRecorderLeavesEveryCompleteChunkReadable) {
   EXPECT_EQ(c["last_step"].get<int>() + 1, n / 2);
   EXPECT_GE(r["chunk_count"].get<int>(), static_cast<int>(chunks));
   // Our own scanning reader recovers the same.
-  EXPECT_EQ(aar::mcap::scan_file(file).messages.size(), static_cast<size_t>(n));
+  EXPECT_EQ(aar::recorder::mcap::scan_file(file).messages.size(), static_cast<size_t>(n));
   // Decoded values equal what the participants logged (their .trace: "k index value").
   std::map<std::pair<int, int>, int64_t> trace;
   for (const char* who : {"counter-a", "counter-b"}) {

@@ -15,8 +15,8 @@
 
 namespace {
 
-using aar::mcap::Writer;
-using aar::rec::CdrCodec;
+using aar::recorder::mcap::Writer;
+using aar::recorder::CdrCodec;
 
 struct Written {
   uint64_t messages = 0;
@@ -25,13 +25,13 @@ struct Written {
 
 // 500 steps of two TestSignal keys and one GuidanceCommand, small chunks.
 Written write_sample_file(const std::string& path, uint64_t chunk_bytes = 4096) {
-  aar::mcap::WriterOptions o;
+  aar::recorder::mcap::WriterOptions o;
   o.chunk_bytes = chunk_bytes;
   Writer w(path, o);
   w.add_metadata("aarsim", {{"scenario", "unit"}, {"dt_s", "0.01"}});
   w.add_attachment("scenario.yaml", "application/yaml", "name: unit\n", 0);
-  const uint16_t s1 = w.add_schema("aar::msg::TestSignal", "omgidl", aar::rec::idl_text());
-  const uint16_t s2 = w.add_schema("aar::msg::GuidanceCommand", "omgidl", aar::rec::idl_text());
+  const uint16_t s1 = w.add_schema("aar::msg::TestSignal", "omgidl", aar::recorder::idl_text());
+  const uint16_t s2 = w.add_schema("aar::msg::GuidanceCommand", "omgidl", aar::recorder::idl_text());
   const uint16_t c1 = w.add_channel(s1, "aar/TestSignal", "cdr");
   const uint16_t c2 = w.add_channel(s2, "aar/GuidanceCommand", "cdr");
   CdrCodec<aar::msg::TestSignal> ts;
@@ -49,7 +49,7 @@ Written write_sample_file(const std::string& path, uint64_t chunk_bytes = 4096) 
   };
   for (uint32_t k = 0; k < 500; ++k) {
     const double t = k * 0.01;
-    const uint64_t ns = aar::rec::sim_time_ns(t);
+    const uint64_t ns = aar::recorder::sim_time_ns(t);
     for (uint16_t p = 1; p <= 2; ++p) {
       aar::msg::TestSignal s;
       s.header().run_id(7);
@@ -82,8 +82,8 @@ Written write_sample_file(const std::string& path, uint64_t chunk_bytes = 4096) 
 
 TEST(Crc32, CheckValueOfTheIeeePolynomial) {
   // The standard check value of CRC-32/ISO-HDLC (zlib's crc32): "123456789" -> 0xCBF43926.
-  EXPECT_EQ(aar::mcap::crc32("123456789", 9), 0xCBF43926u);
-  EXPECT_EQ(aar::mcap::crc32("", 0), 0u);
+  EXPECT_EQ(aar::recorder::mcap::crc32("123456789", 9), 0xCBF43926u);
+  EXPECT_EQ(aar::recorder::mcap::crc32("", 0), 0u);
 }
 
 TEST(McapWriter, IndependentIndexedReaderDecodesEveryMessageFromTheEmbeddedSchema) {
@@ -135,7 +135,7 @@ TEST(McapWriter, IndependentIndexedReaderDecodesEveryMessageFromTheEmbeddedSchem
   const uint64_t t1 = std::stoull(r["range"]["end_ns"].get<std::string>());
   uint64_t steps = 0;
   for (uint32_t k = 0; k < 500; ++k) {
-    const uint64_t ns = aar::rec::sim_time_ns(k * 0.01);
+    const uint64_t ns = aar::recorder::sim_time_ns(k * 0.01);
     steps += ns >= t0 && ns <= t1;
   }
   EXPECT_GT(steps, 100u);
@@ -147,7 +147,7 @@ TEST(McapWriter, OwnScanningReaderRoundTrip) {
   aar::test::TempDir dir("mcap-own");
   const std::string f = (dir.path() / "a.mcap").string();
   write_sample_file(f);
-  const auto s = aar::mcap::scan_file(f);
+  const auto s = aar::recorder::mcap::scan_file(f);
   EXPECT_TRUE(s.complete) << s.stopped;
   EXPECT_EQ(s.messages.size(), 1500u);
   ASSERT_EQ(s.attachments.size(), 1u);
@@ -190,7 +190,7 @@ TEST(McapWriter, TruncatedFileKeepsEveryClosedChunkForAStreamingReader) {
     EXPECT_EQ(r["messages"].get<uint64_t>(), c.expect_messages) << "cut at " << c.bytes;
     EXPECT_EQ(r["decode_failures"], 0);
     EXPECT_TRUE(r["error"].is_null()) << r["error"];
-    const auto s = aar::mcap::scan_file(cf);
+    const auto s = aar::recorder::mcap::scan_file(cf);
     EXPECT_EQ(s.messages.size(), c.expect_messages) << "own reader, cut at " << c.bytes;
     EXPECT_FALSE(s.complete);
   }
@@ -200,7 +200,7 @@ TEST(McapWriter, RefusesAnUnwritablePathWithTheReason) {
   try {
     Writer w("/nonexistent-dir/x.mcap");
     FAIL() << "expected McapError";
-  } catch (const aar::mcap::McapError& e) {
+  } catch (const aar::recorder::mcap::McapError& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent-dir/x.mcap"), std::string::npos) << e.what();
   }
 }
@@ -217,18 +217,18 @@ void write_tool_file(const std::string& path) {
   Writer w(path, {});
   w.add_metadata("aarsim", {{"scenario", "unit"}, {"dt_s", "0.01"}});
   w.add_attachment("scenario.yaml", "application/yaml", "name: unit\n", 0);
-  const uint16_t c1 = w.add_channel(w.add_schema("aar::msg::TestSignal", "omgidl", aar::rec::idl_text()),
+  const uint16_t c1 = w.add_channel(w.add_schema("aar::msg::TestSignal", "omgidl", aar::recorder::idl_text()),
                                     "aar/TestSignal", "cdr");
-  const uint16_t c2 = w.add_channel(w.add_schema("aar::msg::GuidanceCommand", "omgidl", aar::rec::idl_text()),
+  const uint16_t c2 = w.add_channel(w.add_schema("aar::msg::GuidanceCommand", "omgidl", aar::recorder::idl_text()),
                                     "aar/GuidanceCommand", "cdr");
-  const uint16_t c3 = w.add_channel(w.add_schema("aar::msg::DockingEvent", "omgidl", aar::rec::idl_text()),
+  const uint16_t c3 = w.add_channel(w.add_schema("aar::msg::DockingEvent", "omgidl", aar::recorder::idl_text()),
                                     "aar/DockingEvent", "cdr");
   CdrCodec<aar::msg::TestSignal> ts;
   CdrCodec<aar::msg::GuidanceCommand> gc;
   CdrCodec<aar::msg::DockingEvent> de;
   for (uint32_t k = 0; k < 100; ++k) {
     const double t = k * 0.01;
-    const uint64_t ns = aar::rec::sim_time_ns(t);
+    const uint64_t ns = aar::recorder::sim_time_ns(t);
     for (uint16_t p = 1; p <= 2; ++p) {
       aar::msg::TestSignal s;
       s.header().run_id(7);
@@ -317,7 +317,7 @@ TEST(McapTool, ExportCsvWritesEveryFieldOfEverySampleExactly) {
   for (size_t i = 1; i < ts.size(); ++i) {
     const uint32_t k = static_cast<uint32_t>((i - 1) / 2), p = static_cast<uint32_t>((i - 1) % 2 + 1);
     ASSERT_EQ(ts[i].size(), 7u);
-    EXPECT_EQ(ts[i][0], std::to_string(aar::rec::sim_time_ns(k * 0.01)));
+    EXPECT_EQ(ts[i][0], std::to_string(aar::recorder::sim_time_ns(k * 0.01)));
     EXPECT_EQ(ts[i][1], "7");
     EXPECT_EQ(ts[i][2], std::to_string(k));
     EXPECT_EQ(std::stod(ts[i][3]), k * 0.01);
@@ -379,7 +379,7 @@ TEST(McapTool, InfoAttachmentAndCompare) {
   // A file with one value changed: that group differs.
   {
     Writer w(g, {});
-    const uint16_t c = w.add_channel(w.add_schema("aar::msg::TestSignal", "omgidl", aar::rec::idl_text()),
+    const uint16_t c = w.add_channel(w.add_schema("aar::msg::TestSignal", "omgidl", aar::recorder::idl_text()),
                                      "aar/TestSignal", "cdr");
     CdrCodec<aar::msg::TestSignal> ts;
     aar::msg::TestSignal s;

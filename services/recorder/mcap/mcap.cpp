@@ -14,7 +14,7 @@
 #include <iterator>
 #include <tuple>
 
-namespace aar::mcap {
+namespace aar::recorder::mcap {
 
 const uint8_t kMagic[8] = {0x89, 'M', 'C', 'A', 'P', '0', '\r', '\n'};
 
@@ -563,4 +563,4 @@ ScanResult scan_file(const std::filesystem::path& path, const std::function<bool
   return r;
 }
 
-}  // namespace aar::mcap
+}  // namespace aar::recorder::mcap

@@ -29,7 +29,7 @@
 #include <string>
 #include <vector>
 
-namespace aar::mcap {
+namespace aar::recorder::mcap {
 
 class McapError : public std::runtime_error {
  public:
@@ -202,4 +202,4 @@ struct ScanResult {
 ScanResult scan_file(const std::filesystem::path& path,
                      const std::function<bool(const Channel&)>& keep_topic = nullptr);
 
-}  // namespace aar::mcap
+}  // namespace aar::recorder::mcap
