@@ -64,6 +64,7 @@ class DdsRuntime {
   void drain();
   void send(const msg::StepDone& d);
   int wait_for_abort(int code);
+  void mark_finished(int64_t step);
   void log_profile(int64_t steps);
   void finish_quietly() {
     try { node_.finish(ctx_, false); } catch (const std::exception& e) { log_->error("finish: {}", e.what()); }
@@ -257,6 +258,7 @@ int DdsRuntime::run() {
             log.error("finish failed: {}", e.what());
             return exit_code::failed;
           }
+          mark_finished(tick->header().step());
           return exit_code::ok;
         case lockstep::Participant::TickAction::failed:
           log.error("{}", a.message);
@@ -322,6 +324,17 @@ int DdsRuntime::run() {
       return exit_code::lost_master;
     }
   }
+}
+
+// <run_dir>/<name>.finished, written once the node's results are complete (after
+// finish(), before any DDS entity is deleted): the launcher tells a crash in the DDS
+// teardown after a completed run (Fast DDS 2.9.1's discovery has races there) from a
+// participant that lost results.
+void DdsRuntime::mark_finished(int64_t step) {
+  log_->flush();
+  if (run_dir_.empty()) return;
+  std::ofstream f(run_dir_ / (self_.name + ".finished"));
+  f << "{\"participant\": \"" << self_.name << "\", \"step\": " << step << ", \"pid\": " << getpid() << "}\n";
 }
 
 // After reporting an error: wait (briefly) for the master's ABORT, then exit.

@@ -8,12 +8,17 @@ import argparse
 import datetime
 import json
 import os
+import re
+import shutil
 import signal
 import sys
 from pathlib import Path
 
+import yaml
+
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
+import domains  # noqa: E402
 import federation  # noqa: E402
 import hosts  # noqa: E402
 import results  # noqa: E402
@@ -26,15 +31,79 @@ def stamp():
     return datetime.datetime.now().strftime("%Y%m%d-%H%M%S")
 
 
+def scenario_sets_domain(path):
+    """True if the scenario file itself names run.domain (the domain it prefers)."""
+    try:
+        doc = yaml.safe_load(Path(path).read_text()) or {}
+        return isinstance(doc, dict) and isinstance(doc.get("run"), dict) and doc["run"].get("domain") is not None
+    except (OSError, yaml.YAMLError):
+        return False
+
+
+def set_effective_domain(eff, domain):
+    """Writes the domain the run uses into its effective scenario (<run_dir>/scenario.yaml:
+    what third-party participants and replays read), keeping the file's text otherwise."""
+    text = Path(eff).read_text()
+    lines = text.split("\n")
+    in_run = False
+    for i, line in enumerate(lines):
+        if re.match(r"^run:\s*\{.*\}\s*$", line) and re.search(r"[{,]\s*domain:\s*\d+", line):
+            lines[i] = re.sub(r"([{,]\s*domain:\s*)\d+", lambda m: f"{m.group(1)}{domain}", line, count=1)
+            Path(eff).write_text("\n".join(lines))
+            return
+        if re.match(r"^run:\s*$", line):
+            in_run = True
+            continue
+        if in_run and re.match(r"^\S", line):
+            break
+        m = re.match(r"^(\s+domain:\s*)(\d+)(.*)$", line) if in_run else None
+        if m:
+            lines[i] = f"{m.group(1)}{domain}{m.group(3)}"
+            Path(eff).write_text("\n".join(lines))
+            return
+    doc = yaml.safe_load(text)  # another layout: rewrite it
+    doc.setdefault("run", {})["domain"] = domain
+    Path(eff).write_text(yaml.safe_dump(doc, sort_keys=False))
+
+
+def take_domain(build, domain, preferred, run_dir, info, eff, host, quiet):
+    """The DDS domain of the run and its lock (domains.py): (domain, Lock, note). Raises
+    domains.DomainBusy.
+
+    An explicit `domain` (--domain) is taken or refused. Otherwise the scenario's own
+    run.domain (`preferred`, when the scenario file names one) if it is free, else the
+    first free domain of the automatic range. A --host part takes the explicit or the
+    scenario's domain or is refused (every host's part must use the same one), and does not
+    probe the network (it would find the other hosts' parts of the same run)."""
+    who = {"run_dir": str(run_dir), "scenario": info["name"]}
+    qos = hosts.Deployment(eff).qos_profile
+    if domain is not None or host is not None:
+        dom = domain if domain is not None else int(info["domain"])
+        return dom, domains.take(build, dom, who, qos, check_network=host is None), ""
+    note = ""
+    if preferred:
+        try:
+            return int(info["domain"]), domains.take(build, int(info["domain"]), who, qos), ""
+        except domains.DomainBusy as e:
+            note = f"the scenario's run.domain: {e}"
+    dom, lock = domains.take_free(build, who, qos)
+    return dom, lock, note
+
+
 def run_one(build, scenario, out_dir=None, domain=None, quiet=False, plots=True, debug=False,
             host=None, deployment=None, all_hosts=None, netns_tag=None, in_process=False, netns_topology=None):
     """Runs one federation; returns (exit code, run dir, summary or None).
 
+    `domain` None: the scenario's run.domain if it names one, else a free domain
+    (domains.py); a busy domain is refused before anything starts (exit 2).
     Distributed runs (hosts.py): `deployment` a deployment file replacing the scenario's
     section; `host` starts only that host's part; all_hosts="netns" starts every host in
     its own network namespace here."""
     scenario = Path(scenario)
     tmp = False
+    auto = domain == "auto"  # a free domain even if the scenario names one (campaign runs)
+    if auto:
+        domain = None
     try:
         src, tmp = hosts.prepare_scenario(scenario, deployment)
         info = federation.check_scenario(build, src)
@@ -43,12 +112,40 @@ def run_one(build, scenario, out_dir=None, domain=None, quiet=False, plots=True,
             os.unlink(src)
         print(f"aar run: {e}\naar run: nothing was started.", file=sys.stderr)
         return 2, None, None
+    preferred = not auto and scenario_sets_domain(src)
     run_dir = Path(out_dir) if out_dir else ROOT / "results" / f"{info['name']}-{stamp()}"
+    made_dir = not run_dir.exists()
     run_dir.mkdir(parents=True, exist_ok=True)
     eff = run_dir / "scenario.yaml"
     info = federation.check_scenario(build, src, effective=eff)
     if tmp:
         os.unlink(src)
+    lock, auto_domain = None, False
+    if not in_process:  # the in-process composition uses no DDS
+        try:
+            asked = domain
+            domain, lock, note = take_domain(build, domain, preferred, run_dir, info, eff, host, quiet)
+            auto_domain = asked is None and host is None and (not preferred or bool(note))
+            if note:
+                print(f"aar run: {note}; took the free domain {domain} instead", file=sys.stderr)
+        except domains.DomainBusy as e:
+            print(f"aar run: {e}\naar run: nothing was started (choose another --domain, or leave it out to get a "
+                  f"free one).", file=sys.stderr)
+            if made_dir:
+                shutil.rmtree(run_dir, ignore_errors=True)
+            return 2, None, None
+        if domain != int(info["domain"]):
+            set_effective_domain(eff, domain)
+    try:
+        return _run_locked(build, scenario, run_dir, eff, info, domain, lock, quiet, plots, debug, host, all_hosts,
+                           netns_tag, in_process, netns_topology, auto_domain=auto_domain)
+    finally:
+        if lock is not None:
+            lock.release()
+
+
+def _run_locked(build, scenario, run_dir, eff, info, domain, lock, quiet, plots, debug, host, all_hosts,
+                netns_tag, in_process, netns_topology, auto_domain=False):
     if domain is not None:
         info["domain"] = domain
     dep = hosts.Deployment(eff)
@@ -60,9 +157,11 @@ def run_one(build, scenario, out_dir=None, domain=None, quiet=False, plots=True,
     if not quiet:
         part = f" (the part on host {host})" if host else (" over hosts " + ", ".join(sorted(placed))
                                                               if dep.present else "")
+        how = "" if in_process else (" (free, taken automatically)" if auto_domain else "")
         print(f"aar run: scenario '{info['name']}' ({scenario}), seed {info['seed']}, "
-              f"{info['end_step']} steps of {info['dt_s']} s, {len(info['roster'])} processes{part} on DDS domain "
-              f"{info['domain']}\naar run: run folder {run_dir}", file=sys.stderr)
+              f"{info['end_step']} steps of {info['dt_s']} s, {len(info['roster'])} processes{part} "
+              + ("in one process (no DDS)" if in_process else f"on DDS domain {info['domain']}{how}")
+              + f"\naar run: run folder {run_dir}", file=sys.stderr)
     env, wrap, ns, server = None, None, None, None
     try:
         if all_hosts == "netns":
@@ -87,6 +186,8 @@ def run_one(build, scenario, out_dir=None, domain=None, quiet=False, plots=True,
         fed = federation.Federation(build, eff, run_dir, info, domain=domain, show_progress=not quiet,
                                     debug=debug, only_hosts=None if host is None else {host}, wrap=wrap, env=env,
                                     in_process=in_process)
+        if lock is not None:
+            fed.pass_fds = (lock.fd,)  # the domain stays locked while any process of the run lives
         try:
             fed.start()
             codes = fed.wait()
@@ -108,9 +209,20 @@ def run_one(build, scenario, out_dir=None, domain=None, quiet=False, plots=True,
     (run_dir / "exit_codes.json").write_text(json.dumps(codes, indent=1) + "\n")
     (run_dir / "cpu_seconds.json").write_text(json.dumps(fed.cpu_s, indent=1) + "\n")
     failure = fed.first_failure(codes)
+    crashes = fed.teardown_crashes(codes)
+    td = dict(fed.teardown or {}, crashes=[{"participant": n, "exit_code": c, "reason": w} for n, c, w in crashes])
+    if td.get("killed") or td.get("terminated"):
+        print(f"aar run: teardown: {td.get('end')}" + (f" ({td['cause']})" if td.get("cause") else "")
+              + (f"; SIGTERM to {', '.join(td['terminated'])}" if td.get("terminated") else "")
+              + (f"; SIGKILL to {', '.join(td['killed'])} (still there {fed.KILL_AFTER_TERM_S} s after SIGTERM)"
+                 if td.get("killed") else "")
+              + f"; every process gone {td.get('all_gone_s')} s after the end was known", file=sys.stderr)
+    for n, c, w in crashes:
+        print(f"aar run: completed, results complete; then the teardown crashed: {n} {w} after STOP "
+              f"(its results were written before; see deploy/launcher/TEARDOWN.md)", file=sys.stderr)
     summary = None
     try:
-        summary = results.write_summary(run_dir, info, fed.master_summary, codes, failure)
+        summary = results.write_summary(run_dir, info, fed.master_summary, codes, failure, teardown=td)
     except Exception as e:  # a failed run may have no events: still report the failure
         print(f"aar run: could not write summary.json: {e}", file=sys.stderr)
     if failure:
@@ -178,8 +290,9 @@ def main():
     c.add_argument("campaign", nargs="?", default=str(ROOT / "deploy" / "campaigns" / "table2.yaml"))
     c.add_argument("--out")
     c.add_argument("--jobs", type=int, default=max(1, (os.cpu_count() or 2)), help="runs at once (default: cores)")
-    c.add_argument("--domain-base", type=int, default=10,
-                   help="DDS domains domain-base .. + jobs - 1 (DDS runs and --verify-dds; tests use 100-199)")
+    c.add_argument("--domain-base", type=int, default=None,
+                   help="DDS domains domain-base .. + jobs - 1 (DDS runs and --verify-dds); default: each run "
+                        "takes a free domain (deploy/launcher/domains.py)")
     cm = c.add_mutually_exclusive_group()
     cm.add_argument("--in-process", dest="in_process", action="store_const", const=True, default=None,
                     help="each run one in-process composition, no DDS (the default unless the campaign says "
@@ -197,7 +310,7 @@ def main():
     k = sub.add_parser("check", help="validate a scenario")
     k.add_argument("scenario")
     b = sub.add_parser("bench", help="benchmarks (deploy/launcher/BENCH.md)")
-    b.add_argument("what", choices=["lockstep", "federation", "campaign", "scaling", "scale", "soak"])
+    b.add_argument("what", choices=["lockstep", "federation", "campaign", "scaling", "scale", "soak", "teardown"])
     b.add_argument("--coupled", action="store_true",
                    help="lockstep: participants exchange data every step (test mode counter) instead of idling")
     b.add_argument("--repeats", type=int, help="runs per figure, medians printed (default 3; campaign 2)")
@@ -211,6 +324,9 @@ def main():
     b.add_argument("--jobs", type=int, help="campaign: runs at once (default: cores)")
     b.add_argument("--attempts", type=int, default=8, help="campaign: docking attempts per measured run")
     b.add_argument("--in-process", action="store_true", help="soak: one aar-federation process")
+    b.add_argument("--runs", type=int, default=20, help="teardown: runs (20)")
+    b.add_argument("--receivers", type=int, default=8, help="teardown: receivers per run (8: 27 processes)")
+    b.add_argument("--lease", type=float, help="teardown: participant lease [s] instead of infinite (before: 2)")
     p = sub.add_parser("replay", help="publish recorded topics (MCAP) into a federation next to live services")
     p.add_argument("file")
     p.add_argument("--topics", help="comma-separated topics to replay (default: inputs of --replace)")
@@ -225,9 +341,22 @@ def main():
             eff = Path(src).with_suffix(".effective.yaml")
             federation.check_scenario(a.build, src, effective=eff)
             extra = [x for x, on in (("--quiet", a.quiet), ("--no-plots", a.no_plots)) if on]
-            if a.domain is not None:
-                extra += ["--domain", str(a.domain)]
-            sys.exit(hosts.ssh_all(hosts.Deployment(eff), a.scenario, a.deployment, a.out, extra))
+            info = federation.check_scenario(a.build, eff)
+            # One domain for every host's part, locked here for the run's life.
+            try:
+                dom, lock, note = take_domain(a.build, a.domain, scenario_sets_domain(src), a.out or "(on each host)",
+                                              info, eff, None, a.quiet)
+                if note:
+                    print(f"aar run: {note}; took the free domain {dom} instead", file=sys.stderr)
+            except domains.DomainBusy as e:
+                print(f"aar run: {e}\naar run: nothing was started.", file=sys.stderr)
+                sys.exit(2)
+            extra += ["--domain", str(dom)]
+            print(f"aar run: DDS domain {dom} for every host", file=sys.stderr)
+            try:
+                sys.exit(hosts.ssh_all(hosts.Deployment(eff), a.scenario, a.deployment, a.out, extra))
+            finally:
+                lock.release()
         code, run_dir, summary = run_one(a.build, a.scenario, a.out, a.domain, a.quiet, not a.no_plots, a.debug,
                                          host=a.host, deployment=a.deployment,
                                          all_hosts="netns" if a.all_hosts_netns else None, netns_tag=a.netns_tag,
@@ -256,6 +385,8 @@ def main():
             sys.exit(bench.federation_bench(a.build, rep or 3, a.duration, 8 if a.window is None else a.window))
         if a.what == "campaign":
             sys.exit(bench.campaign_bench(a.build, run_one, rep or 2, a.seeds, a.jobs, attempts=a.attempts))
+        if a.what == "teardown":
+            sys.exit(bench.teardown_repeat(a.build, run_one, a.runs, a.receivers, a.duration or 5.0, a.lease))
         if a.what == "soak":
             sys.exit(bench.soak(a.build, a.steps or 1_000_000, a.in_process, a.window))
         sys.exit(bench.lockstep(a.build, a.steps or 3000, a.secure, rep or 3, 8 if a.window is None else a.window,

@@ -808,6 +808,82 @@ def scale(build, duration_s, run_one, counts=(1, 2, 4, 8), repeats=3):
     return finish("scaling", failures, total)
 
 
+# ---------------------------------------------------------------- teardown
+
+def teardown_repeat(build, run_one, runs=20, receivers=8, duration_s=5.0, lease_s=None):
+    """`deploy/aar bench teardown`: `runs` federations of `receivers` reduced receivers
+    (the scaling scenario: 3 + 3n processes), one after the other, each on a free domain;
+    counts the runs that completed cleanly, completed with a crash in the DDS teardown
+    after STOP (results complete: summary.json teardown.crashes), and failed.
+    --lease S flies them with the participant lease of the QoS profiles set to S seconds
+    (the profiles before issue 17 used 2 s) instead of infinite (deploy/launcher/TEARDOWN.md)."""
+    m = missing(build, SERVICES)
+    if m:
+        print(f"aar bench teardown: {m}", file=sys.stderr)
+        return 2
+    header("teardown")
+    counts = {"clean": 0, "teardown crash": 0, "failed": 0}
+    crashes, failures, walls = [], [], []
+    with tempfile.TemporaryDirectory() as d:
+        env_before = os.environ.get("AAR_QOS_DIR")
+        if lease_s is not None:
+            import re
+            qd = Path(d) / "qos"
+            qd.mkdir()
+            for f in (ROOT / "deploy" / "qos").glob("*.xml"):
+                t = f.read_text().replace("<leaseDuration>DURATION_INFINITY</leaseDuration>",
+                                          f"<leaseDuration><sec>{int(lease_s)}</sec><nanosec>"
+                                          f"{int(round((lease_s % 1) * 1e9))}</nanosec></leaseDuration>")
+                (qd / f.name).write_text(t)
+            os.environ["AAR_QOS_DIR"] = str(qd)
+            note(f"participant lease {lease_s} s (profiles in {qd})")
+        try:
+            scen = Path(d) / f"teardown-{receivers}.yaml"
+            scen.write_text(scale_scenario(receivers, duration_s, 0))
+            for i in range(runs):
+                t0 = time.monotonic()
+                code, run_dir, summary = run_one(build, scen, Path(d) / f"run-{i}", domain="auto", quiet=True,
+                                                 plots=False)
+                walls.append(time.monotonic() - t0)
+                td = (summary or {}).get("teardown") or {}
+                if code != 0:
+                    counts["failed"] += 1
+                    kept = keep_failed(run_dir, f"teardown-{receivers}") if run_dir else None
+                    f = (summary or {}).get("failure") or {}
+                    failures.append(f"run {i + 1}: exit {code}: {f.get('participant')} {f.get('reason')} "
+                                    f"(run folder kept in {kept})")
+                    what = "FAILED"
+                elif td.get("crashes"):
+                    counts["teardown crash"] += 1
+                    crashes.append(f"run {i + 1}: " + "; ".join(f"{c['participant']} {c['reason']}"
+                                                               for c in td["crashes"]))
+                    keep_failed(run_dir, f"teardown-crash-{receivers}")
+                    what = "completed, teardown crashed: " + ", ".join(c["participant"] for c in td["crashes"])
+                else:
+                    counts["clean"] += 1
+                    what = "clean"
+                note(f"run {i + 1}/{runs}: {what} ({walls[-1]:.1f} s wall, every process gone "
+                     f"{td.get('all_gone_s')} s after {td.get('end')})")
+        finally:
+            if lease_s is not None:
+                if env_before is None:
+                    os.environ.pop("AAR_QOS_DIR", None)
+                else:
+                    os.environ["AAR_QOS_DIR"] = env_before
+    print(f"teardown: {runs} runs of {receivers} reduced receivers ({3 + 3 * receivers} processes), {duration_s} s "
+          f"simulated each, participant lease {'infinite' if lease_s is None else f'{lease_s} s'}; "
+          f"median wall {med(walls):.1f} s per run")
+    print(f"  completed cleanly:                        {counts['clean']}")
+    print(f"  completed, then a crash in the teardown:  {counts['teardown crash']}")
+    print(f"  failed:                                   {counts['failed']}")
+    for c in crashes:
+        print(f"  teardown crash: {c}")
+    footer()
+    for f in failures:
+        print(f"aar bench teardown: FAILED: {f}", file=sys.stderr)
+    return 1 if failures or crashes else 0
+
+
 # ---------------------------------------------------------------- soak
 
 def soak(build, steps=1_000_000, in_process=False, window=None, scenario=DEFAULT_SCENARIO):

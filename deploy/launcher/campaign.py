@@ -224,7 +224,8 @@ def verify_dds(build, c, out, grid, docs, runs, n, jobs, domain_base, run_one, a
     print(f"aar campaign: --verify-dds: {len(picks)} run(s) truncated to {attempts} attempts ({duration:.0f} s "
           f"simulated), each as a DDS federation and in-process", file=sys.stderr)
     lock = threading.Lock()
-    free = list(range(domain_base, domain_base + max(1, jobs)))
+    # Without --domain-base every DDS run takes a free domain itself (domains.py).
+    free = ["auto"] * max(1, jobs) if domain_base is None else list(range(domain_base, domain_base + max(1, jobs)))
     got = {}
 
     def work(j):
@@ -365,7 +366,8 @@ def run_campaign(build, campaign_file, out_dir, jobs, domain_base, run_one, in_p
           f"({duration} s simulated), attempts >= {c['count_from_attempt']} counted; {jobs} at once {mode_txt}; "
           f"load average {load0[0]:.1f}; results in {out}", file=sys.stderr)
 
-    free_domains = list(range(domain_base, domain_base + jobs))
+    # Without --domain-base every DDS run takes a free domain itself (domains.py).
+    free_domains = ["auto"] * jobs if domain_base is None else list(range(domain_base, domain_base + jobs))
     lock = threading.Lock()
     done = []
     ru0 = resource.getrusage(resource.RUSAGE_CHILDREN)

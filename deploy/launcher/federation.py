@@ -143,6 +143,8 @@ class Federation:
         self.result = None        # the result record of run.jsonl (run_record.h), once written
         self.master_summary = None  # the same without "type": summary.json "run"
         self.abort_reason = None
+        self.pass_fds = ()  # descriptors every process inherits (the domain lock, domains.py)
+        self.teardown = None
 
     def _cmd(self, entry):
         cmd = [exe_for(self.build, entry["role"]), "--scenario", self.scenario, "--name", entry["name"],
@@ -155,19 +157,19 @@ class Federation:
 
     def start(self):
         self.run_dir.mkdir(parents=True, exist_ok=True)
-        try:
-            (self.run_dir / "run.jsonl").unlink()  # a reused run folder: not the last run's records
-        except FileNotFoundError:
-            pass
+        # A reused run folder: not the last run's records.
+        for f in [self.run_dir / "run.jsonl", self.run_dir / "teardown.json"] + list(self.run_dir.glob("*.finished")):
+            try:
+                f.unlink()
+            except FileNotFoundError:
+                pass
         if self.in_process:
             # One process: aar-federation composes every node without DDS; it writes
             # run.jsonl as the time master does, so the rest of this class works unchanged.
             e = {"name": "in-process", "role": "time_master"}
             cmd = [str(Path(self.build) / "bin" / "aar-federation"), "--scenario", self.scenario,
                    "--run-dir", str(self.run_dir)]
-            out = open(self.run_dir / f"{e['name']}.console", "w")
-            self.procs[e["name"]] = (subprocess.Popen(cmd, stdout=out, stderr=subprocess.STDOUT,
-                                                      start_new_session=True), e)
+            self._popen(e, cmd, None)
             self.t0 = time.monotonic()
             return
         roster = [e for e in self.info["roster"]
@@ -179,16 +181,16 @@ class Federation:
         master = [e for e in roster if e["role"] == "time_master"]
         others = [e for e in roster if e["role"] != "time_master"]
         for e in others:
-            cmd = self._cmd(e) + ["--quiet"]
-            out = open(self.run_dir / f"{e['name']}.console", "w")
-            self.procs[e["name"]] = (subprocess.Popen(cmd, stdout=out, stderr=subprocess.STDOUT,
-                                                      start_new_session=True, env=self.env), e)
+            self._popen(e, self._cmd(e) + ["--quiet"], self.env)
         for e in master:
-            cmd = self._cmd(e)
-            out = open(self.run_dir / f"{e['name']}.console", "w")
-            self.procs[e["name"]] = (subprocess.Popen(cmd, stdout=out, stderr=subprocess.STDOUT,
-                                                      start_new_session=True, env=self.env), e)
+            self._popen(e, self._cmd(e), self.env)
         self.t0 = time.monotonic()
+
+    def _popen(self, e, cmd, env):
+        # Its own session (process group): teardown signals reach the process and nothing else.
+        with open(self.run_dir / f"{e['name']}.console", "w") as out:
+            self.procs[e["name"]] = (subprocess.Popen(cmd, stdout=out, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
+                                                      start_new_session=True, env=env, pass_fds=self.pass_fds), e)
 
     def _progress_line(self, t, total, rtf):
         evs = read_events(self.run_dir)
@@ -221,39 +223,115 @@ class Federation:
                 self.abort_reason = r["reason"]
 
     def wait(self):
-        """Wait for every process; returns {name: exit code}."""
-        master_names = [n for n, (p, e) in self.procs.items() if e["role"] == "time_master"]
-        if master_names:
-            mp = self.procs[master_names[0]][0]
-            records = RunRecords(self.run_dir)
-            while True:
-                # Reap it with its resource usage (Popen.wait() would discard the rusage).
-                done = self._reap(mp, None)
-                for r in records.poll():
-                    self._record(r)
-                if done is not None:
-                    break
-                time.sleep(0.01)
-            records.close()
-            code, ru = done
-            if ru is not None:
-                self.master_cpu_s = ru.ru_utime + ru.ru_stime
-            if self.show_progress and sys.stderr.isatty():
-                sys.stderr.write("\n")
-        codes = {}
-        self.cpu_s = {}
-        if getattr(self, "master_cpu_s", None) is not None:
-            self.cpu_s[master_names[0]] = self.master_cpu_s
-        # Without the master here (--host of another host's part) the run lasts as long
-        # as the master elsewhere says: wait without a deadline.
-        deadline = time.monotonic() + 10.0 if master_names else float("inf")
-        for name, (p, e) in self.procs.items():
-            code, ru = self._reap(p, deadline)
-            codes[name] = code
-            if ru is not None:
-                self.cpu_s[name] = ru.ru_utime + ru.ru_stime
-        self.wall = time.monotonic() - self.t0
-        return codes
+        """Waits for every process of the run and tears the run down; returns {name: exit
+        code}.
+
+        Once the run's end is known (its result record in run.jsonl, or a process that
+        exited), every process still running gets a grace period to exit by itself (after
+        ABORT: GRACE_ABORT_S; after STOP, while participants write their results:
+        GRACE_STOP_S; a participant that died before any result: GRACE_DEATH_S, time for
+        the master to name it; a participant that lost the master (silent for 3 s: hung or
+        gone): GRACE_LOST_MASTER_S), then SIGTERM, and KILL_AFTER_TERM_S later SIGKILL,
+        which also ends stopped (SIGSTOP) and hung processes. What happened is in
+        self.teardown (and <run_dir>/teardown.json)."""
+        records = RunRecords(self.run_dir)
+        running = dict(self.procs)
+        codes, self.cpu_s = {}, {}
+        master = next((n for n, (p, e) in self.procs.items() if e["role"] == "time_master"), None)
+        lost_master = next((c for c, m in exit_codes(self.build).items() if m == "lost the time master"), 6)
+        end_at = term_at = None
+        td = {"end": None, "end_wall": None, "cause": None, "terminated": [], "killed": [], "exited": {}}
+        t_end = None
+
+        def end(now, grace, what, cause=None, override=False):
+            nonlocal end_at, t_end
+            if t_end is None:
+                t_end = now
+                td.update(end=what, end_wall=time.time(), cause=cause)
+            if grace is not None and (override or end_at is None or now + grace < end_at):
+                end_at = now + grace
+
+        while running:
+            now = time.monotonic()
+            for r in records.poll():
+                self._record(r)
+                if r.get("type") == "result":
+                    # STOP: every participant may take its time to write its results.
+                    stop = r.get("state") == "stop"
+                    td["result_wall"] = time.time()
+                    end(now, self.GRACE_STOP_S if stop else self.GRACE_ABORT_S, "stop" if stop else "abort",
+                        r.get("participant"), override=stop)
+            for name in list(running):
+                p, e = running[name]
+                done = self._reap(p, None)
+                if done is None:
+                    continue
+                code, ru = done
+                del running[name]
+                codes[name] = code
+                td["exited"][name] = round(now - t_end, 3) if t_end is not None else None
+                if ru is not None:
+                    self.cpu_s[name] = ru.ru_utime + ru.ru_stime
+                if name == master:
+                    for r in records.poll():  # the result record written just before it exited
+                        self._record(r)
+                    stop = (self.result or {}).get("state") == "stop"
+                    end(now, self.GRACE_STOP_S if stop else self.GRACE_ABORT_S,
+                        "stop" if stop else "abort" if self.result else "master exited", name)
+                elif code == 0 or (self.result or {}).get("state") == "stop":
+                    end(now, None, "stop")  # STOP reached it: the others write their results, no hurry
+                elif code == lost_master:
+                    end(now, self.GRACE_LOST_MASTER_S, "lost master", name)
+                else:
+                    end(now, self.GRACE_DEATH_S if self.result is None else self.GRACE_ABORT_S, "participant exited",
+                        name)
+            if not running:
+                break
+            if end_at is not None and term_at is None and now >= end_at:
+                for name, (p, e) in running.items():
+                    self._signal(p, signal.SIGTERM)
+                    td["terminated"].append(name)
+                term_at = now
+            if term_at is not None and now >= term_at + self.KILL_AFTER_TERM_S:
+                for name, (p, e) in list(running.items()):
+                    self._signal(p, signal.SIGKILL)
+                    td["killed"].append(name)
+                    _, status, ru = os.wait4(p.pid, 0)
+                    p.returncode = codes[name] = os.waitstatus_to_exitcode(status)
+                    self.cpu_s[name] = ru.ru_utime + ru.ru_stime
+                    td["exited"][name] = round(time.monotonic() - t_end, 3)
+                    del running[name]
+                break
+            time.sleep(0.01)
+        for r in records.poll():
+            self._record(r)
+        records.close()
+        if self.show_progress and sys.stderr.isatty():
+            sys.stderr.write("\n")
+        now = time.monotonic()
+        td["all_gone_s"] = None if t_end is None else round(now - t_end, 3)
+        self.teardown = td
+        try:
+            (self.run_dir / "teardown.json").write_text(json.dumps(td, indent=1) + "\n")
+        except OSError:
+            pass
+        self.wall = now - self.t0
+        return {name: codes[name] for name in self.procs}
+
+    # Teardown deadlines [s] (wait()). The master exits 0.5 s after its ABORT; it names a
+    # participant that died within about 1.3 s (StepDone liveliness, 1 s lease).
+    GRACE_ABORT_S = 1.2
+    GRACE_STOP_S = 60.0
+    GRACE_DEATH_S = 2.0
+    GRACE_LOST_MASTER_S = 0.0
+    KILL_AFTER_TERM_S = 0.5
+
+    @staticmethod
+    def _signal(p, sig):
+        try:
+            os.killpg(p.pid, sig)
+        except (ProcessLookupError, PermissionError):
+            pass
 
     @staticmethod
     def _reap(p, deadline):
@@ -276,15 +354,52 @@ class Federation:
             time.sleep(0.01)
 
     def kill(self):
-        for name, (p, e) in self.procs.items():
+        """Interrupted (Ctrl-C, SIGTERM): SIGTERM to every process still running, SIGKILL to
+        those still there KILL_AFTER_TERM_S later; returns when all are gone."""
+        alive = [p for p, e in self.procs.values() if p.poll() is None]
+        for p in alive:
+            self._signal(p, signal.SIGTERM)
+        until = time.monotonic() + self.KILL_AFTER_TERM_S
+        while time.monotonic() < until and any(p.poll() is None for p in alive):
+            time.sleep(0.01)
+        for p in alive:
             if p.poll() is None:
+                self._signal(p, signal.SIGKILL)
+                p.wait()
+
+    def teardown_crashes(self, codes):
+        """[(name, code, why)]: processes that failed only after the run completed with
+        complete results. The result record says STOP (the master wrote it, with the run's
+        figures, before tearing anything down), and the process is the time master or a
+        participant that wrote <name>.finished once its results were written (runtime.cpp).
+        Such a crash is in the DDS teardown (Fast DDS 2.9.1: deploy/launcher/TEARDOWN.md),
+        not in the run."""
+        if (self.result or {}).get("state") != "stop":
+            return []
+        td = self.teardown or {}
+        out = []
+        for name, c in codes.items():
+            if c == 0 or name not in self.procs:
+                continue
+            if self.procs[name][1]["role"] != "time_master" and not (self.run_dir / f"{name}.finished").exists():
+                continue
+            if c is not None and c < 0:
                 try:
-                    os.killpg(p.pid, signal.SIGTERM)
-                except ProcessLookupError:
-                    pass
+                    why = f"killed by signal {-c} ({signal.Signals(-c).name})"
+                except ValueError:
+                    why = f"killed by signal {-c}"
+            else:
+                why = f"exited {c} ({exit_meaning(self.build, c)})"
+            if name in td.get("killed", []):
+                why += f"; it did not exit within {self.GRACE_STOP_S:.0f} s of STOP and was killed by the launcher"
+            out.append((name, c, why))
+        return out
 
     def first_failure(self, codes):
-        """(name, code, why) of the participant that caused the failure, or None."""
+        """(name, code, why) of the participant that caused the failure, or None. A crash in
+        the teardown after a completed run (teardown_crashes) is not a failure."""
+        crashed = {n for n, _, _ in self.teardown_crashes(codes)}
+        codes = {n: (0 if n in crashed else c) for n, c in codes.items()}
         if all(c == 0 for c in codes.values()):
             return None
         # 1. The one the master named (the run record's participants, cause first).

@@ -44,7 +44,7 @@ def departed_entry(departure):
             "attempts_completed": departure.get("attempts_completed"), "attempt": departure.get("attempt")}
 
 
-def write_summary(run_dir, info, master_summary, codes, failure):
+def write_summary(run_dir, info, master_summary, codes, failure, teardown=None):
     run_dir = Path(run_dir)
     sc = _scenario_values(run_dir)
     events = federation.read_events(run_dir)
@@ -84,6 +84,10 @@ def write_summary(run_dir, info, master_summary, codes, failure):
         "completed": failure is None,
         "failure": None if failure is None else {"participant": failure[0], "exit_code": failure[1],
                                                  "reason": failure[2]},
+        # How the run's processes ended (federation.Federation.wait): "end" (stop, abort, ...),
+        # "terminated"/"killed" by the launcher, "all_gone_s" after the end was known, and
+        # "crashes": processes that died after a completed run with complete results.
+        "teardown": teardown,
     }
     (run_dir / "summary.json").write_text(json.dumps(summary, indent=1) + "\n")
     return summary

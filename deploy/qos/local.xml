@@ -1,9 +1,11 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- aarsim QoS profiles (README.md, "Protocol"). Every participant of a run loads the
      same file; names are fixed: aar_participant, aar_data_*, aar_control_*, aar_done_*.
-     Liveliness: participant lease 2 s (Fast DDS default is 20 s), and StepDone writers
-     assert MANUAL_BY_TOPIC liveliness with a 1 s lease, so the master names a dead
-     participant within about 1-2 s. All topics RELIABLE + TRANSIENT_LOCAL + KEEP_LAST:
+     Liveliness: StepDone writers assert MANUAL_BY_TOPIC liveliness with a 1 s lease,
+     so the master names a dead participant within about 1-2 s. The participant lease is
+     infinite: Fast DDS 2.9.1 aborts (assertion in PDP.cpp) when a lease check races the
+     removal of a participant that is leaving (deploy/launcher/TEARDOWN.md); without lease
+     checks the race cannot happen. Announcements stay at every 0.4 s. All topics RELIABLE + TRANSIENT_LOCAL + KEEP_LAST:
      samples written before a late reader matched are still delivered. -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
@@ -12,7 +14,7 @@
       <rtps>
         <builtin>
           <discovery_config>
-            <leaseDuration><sec>2</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseDuration>DURATION_INFINITY</leaseDuration>
             <leaseAnnouncement><sec>0</sec><nanosec>400000000</nanosec></leaseAnnouncement>
           </discovery_config>
         </builtin>

@@ -16,3 +16,19 @@ if(TARGET aar_scenario AND TARGET aar_time_master AND TARGET aar_test_participan
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_run_record.py ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
   set_tests_properties(Launcher.RunRecordOfRealRuns PROPERTIES TIMEOUT 240 LABELS launcher)
 endif()
+# Runs never collide, teardown in 3 s (issue 17 items 3, 4): real runs through the
+# launcher on domains of the automatic range, which these tests reserve: 94-99, with
+# their own lock folder (both launcher tests share it, so they never take one domain).
+if(TARGET aar_scenario AND TARGET aar_time_master AND TARGET aar_test_participant AND TARGET aar_domain_probe)
+  set(_aar_launcher_env "AAR_LOCK_DIR=${CMAKE_BINARY_DIR}/test-domain-locks;AAR_DOMAIN_RANGE=94-99")
+  add_test(NAME Launcher.Teardown
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_teardown.py ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+  set_tests_properties(Launcher.Teardown PROPERTIES TIMEOUT 600 LABELS launcher ENVIRONMENT "${_aar_launcher_env}")
+  if(TARGET aar_atmosphere AND TARGET aar_tanker AND TARGET aar_receiver_exe AND TARGET aar_sensor
+     AND TARGET aar_guidance)
+    add_test(NAME Launcher.RunsNeverCollide
+      COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_domains.py ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+    set_tests_properties(Launcher.RunsNeverCollide PROPERTIES TIMEOUT 900 LABELS launcher
+      ENVIRONMENT "${_aar_launcher_env}")
+  endif()
+endif()

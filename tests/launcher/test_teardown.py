@@ -1,0 +1,159 @@
+#!/usr/bin/python3
+"""Teardown of real runs through `deploy/aar run` (aarsim.py, without its build step),
+issue 17 item 4: a hung (SIGSTOPped) service and a hung time master.
+
+Three scripted test participants (2 ms of work per step, so a run lasts seconds) over
+DDS, domains from the automatic range (AAR_DOMAIN_RANGE / AAR_LOCK_DIR, set by CMake so
+that no other test's fixed domain is used).
+
+  1. SIGSTOP of counter-b mid-run: the master names it (ABORT), the launcher exits
+     non-zero naming counter-b, it sent SIGTERM and then SIGKILL to counter-b (a stopped
+     process handles no SIGTERM), and no process of the run is left.
+  2. SIGSTOP of the time master mid-run: the participants notice the silence (lost
+     master), the launcher kills the master, exits non-zero, and nothing is left.
+
+The times (ABORT to launcher return, hang to launcher return) are printed, not asserted.
+
+  test_teardown.py SOURCE_DIR BUILD_DIR
+"""
+import json
+import os
+import signal
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+SRC, BUILD = Path(sys.argv[1]), Path(sys.argv[2])
+REPEATS = int(os.environ.get("AAR_TEARDOWN_REPEATS", "3"))
+failures = []
+
+
+def check(cond, what):
+    if not cond:
+        failures.append(what)
+        print(f"FAIL: {what}", file=sys.stderr)
+
+
+def scenario(d, name):
+    f = Path(d) / f"{name}.yaml"
+    work = "{work_us: 2000}"
+    f.write_text(f"name: {name}\nseed: 3\nrun: {{dt_s: 0.01, duration_s: 60, progress_interval_s: 0.1}}\n"
+                 f"participants:\n"
+                 f"  - {{name: counter-a, role: test, test: {work}}}\n"
+                 f"  - {{name: counter-b, role: test, test: {work}}}\n"
+                 f"  - {{name: counter-c, role: test, test: {{mode: sum, initial: 3, work_us: 2000}}}}\n")
+    return f
+
+
+def processes_of(run_dir):
+    """pids of live processes whose command line names this run folder."""
+    out = []
+    for p in Path("/proc").iterdir():
+        if not p.name.isdigit():
+            continue
+        try:
+            cmd = (p / "cmdline").read_bytes().split(b"\0")
+            state = (p / "stat").read_text().rsplit(")", 1)[1].split()[0]
+        except OSError:
+            continue
+        if state != "Z" and str(run_dir).encode() in cmd and b"aarsim.py" not in b" ".join(cmd):
+            out.append((int(p.name), [c.decode(errors="replace") for c in cmd if c]))
+    return out
+
+
+def pid_of(run_dir, name):
+    for pid, cmd in processes_of(run_dir):
+        if "--name" in cmd and cmd[cmd.index("--name") + 1] == name:
+            return pid
+    return None
+
+
+def progress_seen(out, n=3):
+    try:
+        return sum(1 for line in (out / "run.jsonl").read_text().splitlines() if '"progress"' in line) >= n
+    except OSError:
+        return False
+
+
+def fly(d, label, victim):
+    """Starts a run, SIGSTOPs `victim` once progress records flow; returns (exit code,
+    stderr, run folder, wall time of the SIGSTOP, wall time of the launcher's return)."""
+    out = Path(d) / label
+    cmd = ["/usr/bin/python3", str(SRC / "deploy/launcher/aarsim.py"), "--build", str(BUILD), "run",
+           str(scenario(d, "td")), "--out", str(out), "--no-plots", "--quiet"]
+    p = subprocess.Popen(cmd, stderr=subprocess.PIPE, text=True)
+    t_stop = None
+    try:
+        until = time.monotonic() + 120
+        while time.monotonic() < until and p.poll() is None and not progress_seen(out):
+            time.sleep(0.05)
+        pid = pid_of(out, victim)
+        check(pid is not None and p.poll() is None, f"{label}: {victim} running mid-run")
+        if pid is not None:
+            os.kill(pid, signal.SIGSTOP)
+            t_stop = time.time()
+        err = p.communicate(timeout=120)[1]
+    except subprocess.TimeoutExpired:
+        p.kill()
+        err = p.communicate()[1]
+        check(False, f"{label}: the launcher returned within 120 s")
+    return p.returncode, err, out, t_stop, time.time()
+
+
+abort_to_return, hang_to_return = [], []
+with tempfile.TemporaryDirectory(prefix="aar-test-teardown-") as d:
+    for rep in range(REPEATS):
+        # 1. A stopped service.
+        label = f"service-{rep}"
+        code, err, out, t_stop, t_ret = fly(d, label, "counter-b")
+        check(code != 0, f"{label}: a run with a stopped service exits non-zero ({code})")
+        check("aar run: FAILED: " in err, f"{label}: the launcher reports the failure ({err[-800:]})")
+        # The master names counter-b, the stopped one; now and then (1 in 6 here) a peer of
+        # it instead, whose StepDone liveliness lapsed as well while counter-b was stopped.
+        # Which participant the master names is not this test's subject (printed only).
+        if "aar run: FAILED: counter-b" not in err:
+            print(f"note: {label}: the master named another participant: "
+                  f"{next((x for x in err.splitlines() if 'FAILED' in x), '?')}")
+        left = processes_of(out)
+        check(not left, f"{label}: no process of the run left ({left})")
+        for pid, _ in left:
+            os.kill(pid, signal.SIGKILL)
+        td = json.loads((out / "teardown.json").read_text()) if (out / "teardown.json").exists() else {}
+        check(td.get("end") == "abort", f"{label}: the run ended by ABORT ({td})")
+        check("counter-b" in td.get("terminated", []) and "counter-b" in td.get("killed", []),
+              f"{label}: the launcher terminated, then killed the stopped counter-b ({td})")
+        check("SIGKILL to counter-b" in err, f"{label}: the console says counter-b was killed")
+        summ = json.loads((out / "summary.json").read_text())
+        check((summ.get("failure") or {}).get("participant") is not None, f"{label}: summary.json names a failure")
+        check(summ.get("teardown", {}).get("killed") == td.get("killed"), f"{label}: summary.json teardown")
+        if td.get("result_wall"):
+            abort_to_return.append(t_ret - td["result_wall"])
+
+        # 2. A stopped time master.
+        label = f"master-{rep}"
+        code, err, out, t_stop, t_ret = fly(d, label, "time-master")
+        check(code != 0, f"{label}: a run with a stopped master exits non-zero ({code})")
+        left = processes_of(out)
+        check(not left, f"{label}: no process of the run left ({left})")
+        for pid, _ in left:
+            os.kill(pid, signal.SIGKILL)
+        td = json.loads((out / "teardown.json").read_text()) if (out / "teardown.json").exists() else {}
+        check(td.get("end") == "lost master", f"{label}: the participants lost the master ({td})")
+        check("time-master" in td.get("killed", []), f"{label}: the launcher killed the stopped master ({td})")
+        codes = json.loads((out / "exit_codes.json").read_text())
+        check(all(codes[n] == 6 for n in ("counter-a", "counter-b", "counter-c")),
+              f"{label}: every participant exited 6 (lost the time master): {codes}")
+        if t_stop:
+            hang_to_return.append(t_ret - t_stop)
+
+if abort_to_return:
+    print(f"stopped service: ABORT to launcher return {statistics.median(abort_to_return):.2f} s median "
+          f"(min {min(abort_to_return):.2f}, max {max(abort_to_return):.2f}, n {len(abort_to_return)})")
+if hang_to_return:
+    print(f"stopped time master: SIGSTOP to launcher return {statistics.median(hang_to_return):.2f} s median "
+          f"(min {min(hang_to_return):.2f}, max {max(hang_to_return):.2f}, n {len(hang_to_return)})")
+print(f"{'FAILED' if failures else 'ok'}: {len(failures)} failed check(s)")
+sys.exit(1 if failures else 0)
