@@ -214,8 +214,8 @@ def _run_locked(build, scenario, run_dir, eff, info, domain, lock, quiet, plots,
     if td.get("killed") or td.get("terminated"):
         print(f"aar run: teardown: {td.get('end')}" + (f" ({td['cause']})" if td.get("cause") else "")
               + (f"; SIGTERM to {', '.join(td['terminated'])}" if td.get("terminated") else "")
-              + (f"; SIGKILL to {', '.join(td['killed'])} (still there {fed.KILL_AFTER_TERM_S} s after SIGTERM)"
-                 if td.get("killed") else "")
+              + (f"; SIGKILL to {', '.join(td['killed'])}" if td.get("killed") else "")
+              + (f" (stopped: {', '.join(td['stopped'])})" if td.get("stopped") else "")
               + f"; every process gone {td.get('all_gone_s')} s after the end was known", file=sys.stderr)
     for n, c, w in crashes:
         print(f"aar run: completed, results complete; then the teardown crashed: {n} {w} after STOP "
@@ -373,9 +373,14 @@ def main():
         sys.exit(0)
     if a.cmd == "campaign":
         import campaign
-        sys.exit(campaign.run_campaign(a.build, a.campaign, a.out, a.jobs, a.domain_base, run_one, a.in_process,
-                                       seeds=a.seeds, attempts=a.attempts, verify=a.verify_dds,
-                                       keep_timeseries=a.keep_timeseries))
+        try:
+            sys.exit(campaign.run_campaign(a.build, a.campaign, a.out, a.jobs, a.domain_base, run_one, a.in_process,
+                                           seeds=a.seeds, attempts=a.attempts, verify=a.verify_dds,
+                                           keep_timeseries=a.keep_timeseries))
+        except KeyboardInterrupt:
+            print("\naar campaign: interrupted; the runs under way were stopped, no further run started",
+                  file=sys.stderr)
+            sys.exit(130)
     if a.cmd == "bench":
         import bench
         rep = a.repeats

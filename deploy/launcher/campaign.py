@@ -193,6 +193,15 @@ def _events_lines(run_dir):
     return out
 
 
+def _interrupted(ex):
+    """Ctrl-C or SIGTERM during a campaign: no further run starts, the processes of the
+    runs under way are stopped (SIGTERM, then SIGKILL), their threads return; then the
+    interrupt goes on to the caller."""
+    federation.stop_all()
+    ex.shutdown(wait=True, cancel_futures=True)
+    raise KeyboardInterrupt
+
+
 def verify_dds(build, c, out, grid, docs, runs, n, jobs, domain_base, run_one, attempts=2):
     """n short runs (the first `attempts` attempts of n runs of the grid, spread over its
     cells), each flown as a DDS federation and in-process; their docking events must be
@@ -244,8 +253,11 @@ def verify_dds(build, c, out, grid, docs, runs, n, jobs, domain_base, run_one, a
         return j, code, run_dir, time.monotonic() - t0
 
     with cf.ThreadPoolExecutor(max_workers=max(1, jobs)) as ex:
-        for j, code, run_dir, wall in ex.map(work, range(len(jobs_list))):
-            got[j] = (code, run_dir, wall)
+        try:
+            for j, code, run_dir, wall in ex.map(work, range(len(jobs_list))):
+                got[j] = (code, run_dir, wall)
+        except KeyboardInterrupt:
+            _interrupted(ex)
     report = []
     for k in range(0, len(jobs_list), 2):
         i = jobs_list[k][0]
@@ -410,13 +422,16 @@ def run_campaign(build, campaign_file, out_dir, jobs, domain_base, run_one, in_p
     runs = [None] * len(grid)
     failed = []
     with cf.ThreadPoolExecutor(max_workers=jobs) as ex:
-        for i, code, summary, wall, why, run_dir in ex.map(work, range(len(grid))):
-            s, t, seed = grid[i]
-            runs[i] = {"strategy": s, "turbulence": t, "seed": seed, "mode": "in-process" if in_process else "dds",
-                       "exit_code": code, "attempts_requested": requested[i], "wall_s": wall,
-                       "run_dir": str(run_dir) if run_dir else None, "failure": why, "summary": summary}
-            if code != 0:
-                failed.append(runs[i])
+        try:
+            for i, code, summary, wall, why, run_dir in ex.map(work, range(len(grid))):
+                s, t, seed = grid[i]
+                runs[i] = {"strategy": s, "turbulence": t, "seed": seed, "mode": "in-process" if in_process else "dds",
+                           "exit_code": code, "attempts_requested": requested[i], "wall_s": wall,
+                           "run_dir": str(run_dir) if run_dir else None, "failure": why, "summary": summary}
+                if code != 0:
+                    failed.append(runs[i])
+        except KeyboardInterrupt:
+            _interrupted(ex)
     wall = time.monotonic() - t0
     load1 = os.getloadavg()
     ru1 = resource.getrusage(resource.RUSAGE_CHILDREN)

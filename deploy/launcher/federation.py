@@ -15,6 +15,7 @@ import os
 import signal
 import subprocess
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -125,6 +126,29 @@ def read_events(run_dir):
     return out
 
 
+# Every federation between start() and the end of wait(), for stop_all() (a campaign runs
+# several at once from threads; an interrupt reaches only the main thread).
+_live = set()
+_live_lock = threading.Lock()
+_stopping = threading.Event()
+
+
+def stop_all():
+    """Interrupted (Ctrl-C, SIGTERM): no federation starts any more, and every live one's
+    processes get SIGTERM, then SIGKILL Federation.KILL_AFTER_TERM_S later. Signals only:
+    the threads in wait() reap their processes."""
+    _stopping.set()
+    with _live_lock:
+        feds = list(_live)
+    for f in feds:
+        f.signal_all(signal.SIGTERM)
+    until = time.monotonic() + Federation.KILL_AFTER_TERM_S
+    while time.monotonic() < until and any(f.any_running() for f in feds):
+        time.sleep(0.01)
+    for f in feds:
+        f.signal_all(signal.SIGKILL)
+
+
 class Federation:
     def __init__(self, build, scenario_file, run_dir, info, domain=None, show_progress=True, debug=False,
                  only_hosts=None, wrap=None, env=None, in_process=False):
@@ -155,7 +179,19 @@ class Federation:
             cmd.append("--debug")
         return (self.wrap(entry) if self.wrap else []) + cmd
 
+    def signal_all(self, sig):
+        for p, e in list(self.procs.values()):
+            if p.returncode is None:
+                self._signal(p, sig)
+
+    def any_running(self):
+        return any(p.returncode is None for p, e in list(self.procs.values()))
+
     def start(self):
+        if _stopping.is_set():
+            raise KeyboardInterrupt("the launcher is stopping")
+        with _live_lock:
+            _live.add(self)
         self.run_dir.mkdir(parents=True, exist_ok=True)
         # A reused run folder: not the last run's records.
         for f in [self.run_dir / "run.jsonl", self.run_dir / "teardown.json"] + list(self.run_dir.glob("*.finished")):
@@ -232,15 +268,19 @@ class Federation:
         GRACE_STOP_S; a participant that died before any result: GRACE_DEATH_S, time for
         the master to name it; a participant that lost the master (silent for 3 s: hung or
         gone): GRACE_LOST_MASTER_S), then SIGTERM, and KILL_AFTER_TERM_S later SIGKILL,
-        which also ends stopped (SIGSTOP) and hung processes. What happened is in
-        self.teardown (and <run_dir>/teardown.json)."""
+        which also ends hung processes. A stopped process (SIGSTOP) cannot act on SIGTERM:
+        it gets SIGKILL with it; so does a master its participants found silent. What
+        happened is in self.teardown (and <run_dir>/teardown.json)."""
         records = RunRecords(self.run_dir)
         running = dict(self.procs)
         codes, self.cpu_s = {}, {}
         master = next((n for n, (p, e) in self.procs.items() if e["role"] == "time_master"), None)
         lost_master = next((c for c, m in exit_codes(self.build).items() if m == "lost the time master"), 6)
         end_at = term_at = None
-        td = {"end": None, "end_wall": None, "cause": None, "terminated": [], "killed": [], "exited": {}}
+        hung_master = False
+        next_stopped_check = 0.0
+        td = {"end": None, "end_wall": None, "cause": None, "terminated": [], "killed": [], "stopped": [],
+              "exited": {}}
         t_end = None
 
         def end(now, grace, what, cause=None, override=False):
@@ -282,20 +322,44 @@ class Federation:
                     end(now, None, "stop")  # STOP reached it: the others write their results, no hurry
                 elif code == lost_master:
                     end(now, self.GRACE_LOST_MASTER_S, "lost master", name)
+                    hung_master = self.result is None
                 else:
                     end(now, self.GRACE_DEATH_S if self.result is None else self.GRACE_ABORT_S, "participant exited",
                         name)
             if not running:
                 break
+            if t_end is not None and td["end"] != "stop" and now >= next_stopped_check:
+                # The run failed: a stopped process (SIGSTOP) will not see the ABORT and
+                # cannot act on SIGTERM; nothing it holds is needed any more.
+                next_stopped_check = now + 0.1
+                for name, (p, e) in running.items():
+                    if name not in td["killed"] and self._stopped(p):
+                        self._signal(p, signal.SIGTERM)
+                        self._signal(p, signal.SIGKILL)
+                        td["terminated"].append(name)
+                        td["killed"].append(name)
+                        td["stopped"].append(name)
+            if hung_master and master in running and master not in td["killed"]:
+                # A hung master does not act on SIGTERM (stopped, or its loop stuck).
+                self._signal(running[master][0], signal.SIGKILL)
+                td["killed"].append(master)
             if end_at is not None and term_at is None and now >= end_at:
                 for name, (p, e) in running.items():
+                    if name in td["killed"]:
+                        continue
                     self._signal(p, signal.SIGTERM)
                     td["terminated"].append(name)
+                    if self._stopped(p):
+                        # Stopped (SIGSTOP): SIGTERM stays pending until it is continued.
+                        self._signal(p, signal.SIGKILL)
+                        td["killed"].append(name)
+                        td["stopped"].append(name)
                 term_at = now
             if term_at is not None and now >= term_at + self.KILL_AFTER_TERM_S:
                 for name, (p, e) in list(running.items()):
                     self._signal(p, signal.SIGKILL)
-                    td["killed"].append(name)
+                    if name not in td["killed"]:
+                        td["killed"].append(name)
                     _, status, ru = os.wait4(p.pid, 0)
                     p.returncode = codes[name] = os.waitstatus_to_exitcode(status)
                     self.cpu_s[name] = ru.ru_utime + ru.ru_stime
@@ -311,6 +375,8 @@ class Federation:
         now = time.monotonic()
         td["all_gone_s"] = None if t_end is None else round(now - t_end, 3)
         self.teardown = td
+        with _live_lock:
+            _live.discard(self)
         try:
             (self.run_dir / "teardown.json").write_text(json.dumps(td, indent=1) + "\n")
         except OSError:
@@ -325,6 +391,14 @@ class Federation:
     GRACE_DEATH_S = 2.0
     GRACE_LOST_MASTER_S = 0.0
     KILL_AFTER_TERM_S = 0.5
+
+    @staticmethod
+    def _stopped(p):
+        """True if the process is stopped by a signal (state T; a debugger's stop is t)."""
+        try:
+            return Path(f"/proc/{p.pid}/stat").read_text().rsplit(")", 1)[1].split()[0] == "T"
+        except (OSError, IndexError):
+            return False
 
     @staticmethod
     def _signal(p, sig):
@@ -366,6 +440,8 @@ class Federation:
             if p.poll() is None:
                 self._signal(p, signal.SIGKILL)
                 p.wait()
+        with _live_lock:
+            _live.discard(self)
 
     def teardown_crashes(self, codes):
         """[(name, code, why)]: processes that failed only after the run completed with

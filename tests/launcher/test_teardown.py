@@ -6,11 +6,13 @@ Three scripted test participants (2 ms of work per step, so a run lasts seconds)
 DDS, domains from the automatic range (AAR_DOMAIN_RANGE / AAR_LOCK_DIR, set by CMake so
 that no other test's fixed domain is used).
 
-  1. SIGSTOP of counter-b mid-run: the master names it (ABORT), the launcher exits
-     non-zero naming counter-b, it sent SIGTERM and then SIGKILL to counter-b (a stopped
-     process handles no SIGTERM), and no process of the run is left.
+  1. SIGSTOP of counter-b mid-run: the master aborts the run, the launcher exits
+     non-zero, it sent SIGTERM and SIGKILL to counter-b (a stopped process handles no
+     SIGTERM) and saw it stopped, and no process of the run is left.
   2. SIGSTOP of the time master mid-run: the participants notice the silence (lost
      master), the launcher kills the master, exits non-zero, and nothing is left.
+  3. A DDS campaign (two reduced-receiver federations at once) interrupted by SIGTERM:
+     exit 130, no further run started, no process of any run left.
 
 The times (ABORT to launcher return, hang to launcher return) are printed, not asserted.
 
@@ -59,7 +61,8 @@ def processes_of(run_dir):
             state = (p / "stat").read_text().rsplit(")", 1)[1].split()[0]
         except OSError:
             continue
-        if state != "Z" and str(run_dir).encode() in cmd and b"aarsim.py" not in b" ".join(cmd):
+        line = b" ".join(cmd)
+        if state != "Z" and str(run_dir).encode() in line and b"aarsim.py" not in line:
             out.append((int(p.name), [c.decode(errors="replace") for c in cmd if c]))
     return out
 
@@ -123,8 +126,11 @@ with tempfile.TemporaryDirectory(prefix="aar-test-teardown-") as d:
             os.kill(pid, signal.SIGKILL)
         td = json.loads((out / "teardown.json").read_text()) if (out / "teardown.json").exists() else {}
         check(td.get("end") == "abort", f"{label}: the run ended by ABORT ({td})")
-        check("counter-b" in td.get("terminated", []) and "counter-b" in td.get("killed", []),
-              f"{label}: the launcher terminated, then killed the stopped counter-b ({td})")
+        check("counter-b" in td.get("terminated", []) and "counter-b" in td.get("killed", []) and
+              td.get("stopped") == ["counter-b"], f"{label}: the launcher terminated and killed the stopped counter-b "
+              f"({td})")
+        check(all(n not in td.get("killed", []) for n in ("counter-a", "counter-c", "time-master")),
+              f"{label}: the others exited by themselves after the ABORT ({td})")
         check("SIGKILL to counter-b" in err, f"{label}: the console says counter-b was killed")
         summ = json.loads((out / "summary.json").read_text())
         check((summ.get("failure") or {}).get("participant") is not None, f"{label}: summary.json names a failure")
@@ -148,6 +154,38 @@ with tempfile.TemporaryDirectory(prefix="aar-test-teardown-") as d:
               f"{label}: every participant exited 6 (lost the time master): {codes}")
         if t_stop:
             hang_to_return.append(t_ret - t_stop)
+
+    # 3. A campaign of DDS runs (two at once) interrupted by SIGTERM: the runs under way
+    #    are stopped, no further one starts, nothing is left.
+    camp = Path(d) / "camp.yaml"
+    (Path(d) / "base.yaml").write_text((SRC / "deploy/scenarios/reduced.yaml").read_text())
+    camp.write_text("name: td-camp\nbase: base.yaml\nstrategies: [2]\nturbulence: [light]\nseeds: 4\n"
+                    "attempts: 5\ncount_from_attempt: 1\nmode: dds\n")
+    cout = Path(d) / "camp"
+    p = subprocess.Popen(["/usr/bin/python3", str(SRC / "deploy/launcher/aarsim.py"), "--build", str(BUILD),
+                          "campaign", str(camp), "--out", str(cout), "--jobs", "2"],
+                         stderr=subprocess.PIPE, stdout=subprocess.DEVNULL, text=True)
+    until = time.monotonic() + 120
+    while time.monotonic() < until and p.poll() is None and len([x for x, _ in processes_of(cout)]) < 12:
+        time.sleep(0.1)
+    running = processes_of(cout)
+    check(len(running) >= 12, f"campaign: two federations (12 processes) running ({len(running)})")
+    t_term = time.time()
+    p.send_signal(signal.SIGTERM)
+    try:
+        err = p.communicate(timeout=60)[1]
+    except subprocess.TimeoutExpired:
+        p.kill()
+        err = p.communicate()[1]
+    t_ret = time.time() - t_term
+    check(p.returncode == 130 and "interrupted" in err, f"campaign: exits 130, interrupted ({p.returncode}: {err[-600:]})")
+    left = processes_of(cout)
+    check(not left, f"campaign: no process of any run left ({left})")
+    for pid, _ in left:
+        os.kill(pid, signal.SIGKILL)
+    started = [x for x in (cout / "runs").iterdir()] if (cout / "runs").exists() else []
+    check(len(started) == 2, f"campaign: no run started after the interrupt ({[x.name for x in started]})")
+    print(f"campaign interrupted by SIGTERM: returned {t_ret:.2f} s later")
 
 if abort_to_return:
     print(f"stopped service: ABORT to launcher return {statistics.median(abort_to_return):.2f} s median "
