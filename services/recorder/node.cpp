@@ -140,11 +140,22 @@ std::map<std::string, std::set<uint32_t>> roster_topics(const Scenario& sc, std:
 RecorderNode::RecorderNode() = default;
 RecorderNode::~RecorderNode() = default;
 
+void RecorderNode::declare(NodeContext& ctx) {
+  plan_ = roster_topics(ctx.scenario(), &optional_);
+  for_each_data_type([&](auto tag) {
+    using T = typename decltype(tag)::type;
+    auto it = plan_.find(TopicTraits<T>::name);
+    if (it == plan_.end()) return;
+    auto& in = ctx.input<T>();
+    for (uint32_t key : it->second) in.expect(key);
+  });
+}
+
 void RecorderNode::configure(NodeContext& ctx) {
   const Scenario& sc = ctx.scenario();
   auto& log = ctx.log();
-  std::set<std::string> optional;
-  const auto plan = roster_topics(sc, &optional);
+  const auto& plan = plan_;
+  const auto& optional = optional_;
   if (plan.empty())
     throw ScenarioError(sc.origin() + ": the recorder found no data topic to record (no atmosphere, tanker, "
                         "receiver, sensor, guidance, replay or test participant in the roster, and recorder.topics "
@@ -180,8 +191,7 @@ void RecorderNode::configure(NodeContext& ctx) {
     const std::string topic = TopicTraits<T>::name;
     auto it = plan.find(topic);
     if (it == plan.end()) return;
-    auto& in = ctx.input<T>();
-    for (uint32_t key : it->second) in.expect(key);
+    auto& in = ctx.input<T>();  // declared in declare()
     const uint16_t schema = writer_->add_schema(TopicTraits<T>::type_name, "omgidl", idl_text());
     std::string keys;
     for (uint32_t key : it->second) keys += (keys.empty() ? "" : ",") + std::to_string(key);

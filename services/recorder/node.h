@@ -50,6 +50,9 @@ class RecorderNode : public Node {
  public:
   RecorderNode();
   ~RecorderNode() override;
+  /// Declares an input per recorded topic, expecting every key of roster_topics() (so
+  /// the roster's wiring, aar-scenario --wiring, shows what the recorder waits for).
+  void declare(NodeContext& ctx) override;
   void configure(NodeContext& ctx) override;
   void initialize(NodeContext& ctx) override;
   void step(NodeContext& ctx, const StepInfo& s) override;
@@ -71,6 +74,8 @@ class RecorderNode : public Node {
  private:
   void record_step(uint32_t k);
   void record_last(NodeContext& ctx, double wait_s);
+  std::map<std::string, std::set<uint32_t>> plan_;  // roster_topics() at declare()
+  std::set<std::string> optional_;
   std::unique_ptr<Participant> side_;  // readers for the last stamp (see above)
   std::unique_ptr<mcap::Writer> writer_;
   std::vector<std::unique_ptr<Channel>> channels_;
