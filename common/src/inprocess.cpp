@@ -85,13 +85,14 @@ class InProcessComposition {
     cfg.run_id = sc_.run_id();
     cfg.dt = sc_.dt();
     cfg.end_step = sc_.end_step();
-    cfg.window = 1;
+    cfg.window = kWindow;
     cfg.join_timeout_s = cfg.deadline_s = cfg.regrant_s = 1.0;  // time stands still: never reached
     cfg.origin = sc_.origin();
     cfg.domain = sc_.domain();
     std::vector<RosterEntry> roster;
     for (auto& m : members_) roster.push_back(m.entry);
     lockstep::Master master(cfg, roster);
+    master_ = &master;
     for (size_t i = 0; i < members_.size(); ++i) {
       msg::Join j;
       lockstep::stamp(j.header(), sc_.run_id(), 0, sc_.dt());
@@ -111,9 +112,13 @@ class InProcessComposition {
     while (true) {
       auto a = master.advance(0.0);
       if (a.kind == lockstep::Master::Action::abort) return fail(nullptr, a.reason);
+      if (a.kind == lockstep::Master::Action::publish && a.tick.state() == msg::RUN_STEP && !a.progressed &&
+          !a.regrant)
+        step_times_.start(std::chrono::duration<double>(Clock::now() - t0).count());  // the first grant
       if (a.progressed) {
         done_ = static_cast<uint32_t>(master.done());
         const auto now = Clock::now();
+        step_times_.progressed(done_, std::chrono::duration<double>(now - t0).count());
         if (std::chrono::duration<double>(now - last_progress).count() >= progress_every) {
           last_progress = now;
           record_.progress(done_, sc_.end_step(), sc_.dt(), std::chrono::duration<double>(now - t0).count());
@@ -231,7 +236,9 @@ class InProcessComposition {
     return exit_code::failed;
   }
 
-  // The result record (run_record.h); the in-process composition never re-grants.
+  // The result record (run_record.h): step times measured as the time master does, the
+  // master core's re-grant count (0 here: nothing is lost, and the clock stands still),
+  // the window it granted with (strict, 1).
   void record_result(int code, const std::string& reason, std::vector<std::string> who, double wall_s) {
     RunRecord::Result r;
     r.completed = code == exit_code::ok;
@@ -242,17 +249,25 @@ class InProcessComposition {
     r.wall_s = wall_s;
     r.reason = reason;
     r.participants = std::move(who);
-    r.window_steps = sc_.get<int>("run.window_steps");
+    r.window_steps = kWindow;
+    if (master_) {
+      r.regrants = master_->regrants();
+      r.max_lead_steps = master_->max_lead();
+    }
+    r.set_step_times(step_times_);
     for (auto& m : members_) r.step_function_us.emplace_back(m.entry.name, m.step_s / std::max<uint32_t>(done_, 1) * 1e6);
     record_.result(r);
   }
 
+  static constexpr int kWindow = 1;  // strict grants (see the top of this file)
   const Scenario& sc_;
   std::filesystem::path run_dir_;
   bool quiet_;
   RunRecord record_;
   std::chrono::steady_clock::time_point t0_{};
   uint32_t done_ = 0;  // steps every member completed
+  lockstep::Master* master_ = nullptr;  // during run()
+  StepTimes step_times_;
   std::shared_ptr<spdlog::logger> log_;
   std::vector<Member> members_;
 };

@@ -1,5 +1,6 @@
 #include "aar/run_record.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -11,6 +12,46 @@ namespace aar {
 namespace {
 double per_s(double n, double wall_s) { return wall_s > 0 ? n / wall_s : 0.0; }
 }  // namespace
+
+void StepTimes::start(double t_s) {
+  started_ = true;
+  t_last_ = t_s;
+}
+
+void StepTimes::progressed(int64_t done, double t_s) {
+  if (!started_ || done <= done_) return;
+  const double per_step = (t_s - t_last_) * 1e6 / static_cast<double>(done - done_);
+  for (int64_t j = done_; j < done; ++j) add(per_step);
+  t_last_ = t_s;
+  done_ = done;
+}
+
+void StepTimes::add(double us) {
+  const double v = std::max(us, 1.0);
+  const size_t i = std::min(bins_.size() - 1, static_cast<size_t>(std::log(v) / std::log(kRatio)));
+  ++bins_[i];
+  ++n_;
+  max_us_ = std::max(max_us_, us);
+}
+
+double StepTimes::quantile(double q) const {
+  const uint64_t rank = static_cast<uint64_t>(q * static_cast<double>(n_));
+  uint64_t seen = 0;
+  for (size_t i = 0; i < bins_.size(); ++i) {
+    seen += bins_[i];
+    if (seen > rank) return std::min(max_us_, std::pow(kRatio, static_cast<double>(i + 1)));
+  }
+  return max_us_;
+}
+
+void RunRecord::Result::set_step_times(const StepTimes& t) {
+  if (t.n() == 0) return;
+  has_step_times = true;
+  step_median_us = t.quantile(0.5);
+  step_p99_us = t.quantile(0.99);
+  step_max_us = t.max_us();
+  step_samples = t.n();
+}
 
 RunRecord::RunRecord(const std::filesystem::path& run_dir, std::string writer) : writer_(std::move(writer)) {
   if (run_dir.empty()) return;

@@ -32,24 +32,6 @@ lockstep::WriterId writer_id(const dds::InstanceHandle_t& h) {
 std::atomic<bool> TimeMaster::interrupted_{false};
 void TimeMaster::on_signal(int) { interrupted_ = true; }
 
-void TimeMaster::StepHistogram::add(double us) {
-  const double v = std::max(us, 1.0);
-  const size_t i = std::min(bins.size() - 1, static_cast<size_t>(std::log(v) / std::log(kRatio)));
-  ++bins[i];
-  ++n;
-  max_us = std::max(max_us, us);
-}
-
-double TimeMaster::StepHistogram::quantile(double q) const {
-  const uint64_t rank = static_cast<uint64_t>(q * static_cast<double>(n));
-  uint64_t seen = 0;
-  for (size_t i = 0; i < bins.size(); ++i) {
-    seen += bins[i];
-    if (seen > rank) return std::min(max_us, std::pow(kRatio, static_cast<double>(i + 1)));
-  }
-  return max_us;
-}
-
 TimeMaster::TimeMaster(const Scenario& sc, const RosterEntry& self, std::shared_ptr<spdlog::logger> log,
                        Participant& dds, bool debug, RunRecord* record)
     : sc_(sc), self_(self), log_(std::move(log)), dds_(dds), debug_(debug), record_(record) {
@@ -164,13 +146,7 @@ void TimeMaster::record_result(int exit_code, const std::string& reason, double 
       r.participants.push_back(p.entry.name);
   r.window_steps = sc_.get<int>("run.window_steps");
   r.max_lead_steps = core_->max_lead();
-  if (step_us_.n > 0) {
-    r.has_step_times = true;
-    r.step_median_us = step_us_.quantile(0.5);
-    r.step_p99_us = step_us_.quantile(0.99);
-    r.step_max_us = step_us_.max_us;
-    r.step_samples = step_us_.n;
-  }
+  r.set_step_times(step_us_);
   for (const auto& [i, p] : core_->peers())
     r.step_function_us.emplace_back(p.entry.name, p.wall_step_s / std::max<uint32_t>(r.steps, 1) * 1e6);
   record_->result(r);
@@ -196,7 +172,6 @@ int TimeMaster::run() {
   auto t_join = Clock::now();
   auto t_run = Clock::now();
   auto last_progress = Clock::now();
-  auto t_progress = Clock::now();
   int64_t done = 0;
   while (true) {
     const bool joining = core_->phase() == lockstep::Master::Phase::joining;
@@ -233,14 +208,10 @@ int TimeMaster::run() {
       t_run_ = t_run;
       last_progress = Clock::now();
     }
-    if (a.tick.state() == msg::RUN_STEP && !a.progressed && !a.regrant) t_progress = Clock::now();  // the first grant
+    if (a.tick.state() == msg::RUN_STEP && !a.progressed && !a.regrant) step_us_.start(now());  // the first grant
     if (a.progressed) {
-      // Wall time per step, shared evenly by the steps the window moved on.
-      const int64_t m = core_->done();
-      const float per_step = static_cast<float>(seconds_since(t_progress) * 1e6 / static_cast<double>(m - done));
-      for (int64_t j = done; j < m; ++j) step_us_.add(per_step);
-      t_progress = Clock::now();
-      done = m;
+      done = core_->done();
+      step_us_.progressed(done, now());
     }
     if (a.kind == lockstep::Master::Action::stop) {
       const double wall = seconds_since(t_run);
@@ -266,9 +237,9 @@ int TimeMaster::run() {
   for (const auto& [i, p] : core_->peers())
     log_->info("time in step functions: {:<14} {:8.1f} us per step on average", p.entry.name,
                p.wall_step_s / std::max<uint32_t>(end, 1) * 1e6);
-  if (step_us_.n > 0) {
+  if (step_us_.n() > 0) {
     log_->info("step times: median {:.1f} us, p99 {:.1f} us, max {:.1f} us over {} steps", step_us_.quantile(0.5),
-               step_us_.quantile(0.99), step_us_.max_us, step_us_.n);
+               step_us_.quantile(0.99), step_us_.max_us(), step_us_.n());
   }
   // Wait until every participant has left (so STOP reached them), at most 5 s.
   auto t_stop = Clock::now();

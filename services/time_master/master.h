@@ -32,17 +32,6 @@ class TimeMaster {
   /// Runs to STOP or ABORT; returns an exit code (exit_codes.h).
   int run();
 
-  // Wall time per step, as a histogram of fixed size (a run of 10^6 steps must not grow
-  // the master): bins 1 % wide from 1 us to about 10^8 us.
-  struct StepHistogram {
-    static constexpr double kRatio = 1.01;
-    std::vector<uint64_t> bins = std::vector<uint64_t>(1900, 0);
-    uint64_t n = 0;
-    double max_us = 0.0;
-    void add(double us);
-    double quantile(double q) const;  // upper edge of the bin holding quantile q
-  };
-
  private:
   std::string poll(double timeout_s);  // feeds the samples that arrived; an abort reason or ""
   void publish(const msg::Tick& t);
@@ -65,7 +54,7 @@ class TimeMaster {
   dds::DataWriter* tick_writer_;
   dds::WaitSet waitset_;
   std::vector<std::pair<dds::DataReader*, dds::ReadCondition*>> read_conditions_;
-  StepHistogram step_us_;
+  StepTimes step_us_;  // wall time per step (run_record.h)
   std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
 };
 

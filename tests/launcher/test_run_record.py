@@ -84,11 +84,11 @@ def check_records(label, recs, completed, writer):
         check(abs(res.get("sim_time_s", 0) - STEPS * DT) < 1e-9, f"{label}: sim_time_s")
         check(res.get("reason") == "" and res.get("participant") is None and res.get("participants") == [],
               f"{label}: no reason, no participant")
-        if writer != "in-process":
-            st = res.get("step_time_us") or {}
-            check(st.get("n") == STEPS - 1 or st.get("n") == STEPS, f"{label}: step times over the steps ({st})")
-            check(0 < st.get("median", 0) <= st.get("p99", 0) <= st.get("max", 0) * 1.01 + 1,
-                  f"{label}: median <= p99 <= max ({st})")
+        # Both writers measure step times alike (aar::StepTimes, run_record.h).
+        st = res.get("step_time_us") or {}
+        check(st.get("n") in (STEPS - 1, STEPS), f"{label}: step times over the steps ({st})")
+        check(0 < st.get("median", 0) <= st.get("p99", 0) <= st.get("max", 0) * 1.01 + 1,
+              f"{label}: median <= p99 <= max ({st})")
     else:
         check(res.get("state") == "abort", f"{label}: state abort")
         check(res.get("participant") == "counter-b" and res.get("participants") == ["counter-b"],

@@ -9,7 +9,7 @@
 //   {"type": "result", "writer", "state": "stop" | "abort", "exit_code", "steps", "end_step",
 //    "sim_time_s", "wall_s", "steps_per_s", "real_time_factor", "regrants", "reason",
 //    "participant", "participants", "window_steps", "max_lead_steps",
-//    "step_time_us": {"median", "p99", "max", "n"} | null,
+//    "step_time_us": {"median", "p99", "max", "n"} | null (no step completed),
 //    "step_function_us": {participant: mean us per step}}   once, at the end
 //
 // Every line is written whole and flushed, so a reader that tails the file while the run
@@ -23,6 +23,33 @@
 
 namespace aar {
 
+/// Wall time per step, as the time master and the in-process composition both measure
+/// it: from the first step grant, each time the count of steps every participant
+/// completed moves on, the wall time since the previous move, shared evenly by the steps
+/// it moved (a window of W steps may move several at once). Kept as a histogram of fixed
+/// size (a run of 10^6 steps must not grow it): bins 1 % wide from 1 us to about 10^8 us.
+class StepTimes {
+ public:
+  /// The first step grant went out at `t_s` [s] (any steady clock, the same for all calls).
+  void start(double t_s);
+  /// The completed-step count moved to `done` at `t_s` (ignored before start()).
+  void progressed(int64_t done, double t_s);
+  void add(double us);
+  /// Upper edge of the bin holding quantile q (at most max_us()).
+  double quantile(double q) const;
+  double max_us() const { return max_us_; }
+  uint64_t n() const { return n_; }
+
+ private:
+  static constexpr double kRatio = 1.01;
+  std::vector<uint64_t> bins_ = std::vector<uint64_t>(1900, 0);
+  uint64_t n_ = 0;
+  double max_us_ = 0.0;
+  bool started_ = false;
+  double t_last_ = 0.0;
+  int64_t done_ = 0;
+};
+
 class RunRecord {
  public:
   struct Result {
@@ -32,14 +59,19 @@ class RunRecord {
     uint32_t end_step = 0;
     double dt = 0;                 // [s]
     double wall_s = 0;             // [s] from INIT to STOP / ABORT
-    uint64_t regrants = 0;         // grants published again after a lost sample
+    uint64_t regrants = 0;         // grants published again after a lost sample (the
+                                   // in-process composition: its lockstep::Master's count,
+                                   // always 0 there: direct delivery loses nothing, and
+                                   // its clock stands still, so no re-grant timer fires)
     std::string reason;            // abort: who failed and why ("" on stop)
     std::vector<std::string> participants;  // abort: the participant(s) the reason names, first = cause
-    int64_t window_steps = 1;      // run.window_steps
+    int64_t window_steps = 1;      // the window the steps were granted with (run.window_steps;
+                                   // the in-process composition grants strictly: 1)
     int64_t max_lead_steps = 0;    // largest lead of the fastest participant over the slowest [steps]
     bool has_step_times = false;   // per-step wall time statistics below are known
     double step_median_us = 0, step_p99_us = 0, step_max_us = 0;
     uint64_t step_samples = 0;
+    void set_step_times(const StepTimes& t);  // has_step_times etc. (nothing if t is empty)
     std::vector<std::pair<std::string, double>> step_function_us;  // participant, mean us per step
   };
 
