@@ -48,6 +48,8 @@ std::vector<Param> participants_section() {
       {"participants[].test.fail_at_step", T::Int, "-1", -1, 1e9, "", "report an error at this step; -1 never"},
       {"participants[].test.exit_at_step", T::Int, "-1", -1, 1e9, "", "exit abruptly at this step; -1 never"},
       {"participants[].test.work_us", T::Int, "0", 0, 1e7, "us", "busy work per step"},
+      {"participants[].test.finish_s", T::Float, "0", 0, 60, "s",
+       "time spent writing results after STOP (teardown tests: the master waits for it to leave)"},
       {"participants[].test.seed", T::Seed, "", 0, 0, "", "seed of the participant's noise term"},
   };
 }

@@ -328,11 +328,15 @@ class Federation:
                         name)
             if not running:
                 break
-            if t_end is not None and td["end"] != "stop" and now >= next_stopped_check:
-                # The run failed: a stopped process (SIGSTOP) will not see the ABORT and
-                # cannot act on SIGTERM; nothing it holds is needed any more.
+            if t_end is not None and now >= next_stopped_check:
+                # A stopped process (SIGSTOP) will not see the ABORT and cannot act on
+                # SIGTERM. After a failed run nothing it holds is needed any more; after
+                # STOP, once its results are complete (the master's result record, a
+                # participant's <name>.finished).
                 next_stopped_check = now + 0.1
                 for name, (p, e) in running.items():
+                    if td["end"] == "stop" and not self._results_complete(name):
+                        continue
                     if name not in td["killed"] and self._stopped(p):
                         self._signal(p, signal.SIGTERM)
                         self._signal(p, signal.SIGKILL)
@@ -391,6 +395,11 @@ class Federation:
     GRACE_DEATH_S = 2.0
     GRACE_LOST_MASTER_S = 0.0
     KILL_AFTER_TERM_S = 0.5
+
+    def _results_complete(self, name):
+        if self.procs[name][1]["role"] == "time_master":
+            return (self.result or {}).get("state") == "stop"
+        return (self.run_dir / f"{name}.finished").exists()
 
     @staticmethod
     def _stopped(p):
@@ -457,7 +466,7 @@ class Federation:
         for name, c in codes.items():
             if c == 0 or name not in self.procs:
                 continue
-            if self.procs[name][1]["role"] != "time_master" and not (self.run_dir / f"{name}.finished").exists():
+            if not self._results_complete(name):
                 continue
             if c is not None and c < 0:
                 try:
@@ -466,7 +475,9 @@ class Federation:
                     why = f"killed by signal {-c}"
             else:
                 why = f"exited {c} ({exit_meaning(self.build, c)})"
-            if name in td.get("killed", []):
+            if name in td.get("stopped", []):
+                why += " (it was stopped, SIGSTOP, after its results were complete; the launcher killed it)"
+            elif name in td.get("killed", []):
                 why += f"; it did not exit within {self.GRACE_STOP_S:.0f} s of STOP and was killed by the launcher"
             out.append((name, c, why))
         return out

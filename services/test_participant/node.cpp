@@ -68,6 +68,7 @@ void TestParticipantNode::configure(NodeContext& ctx) {
     fail_at_ = sc.get<int64_t>(base + ".fail_at_step");
     exit_at_ = sc.get<int64_t>(base + ".exit_at_step");
     work_us_ = sc.get<int64_t>(base + ".work_us");
+    finish_s_ = sc.get<double>(base + ".finish_s");
     rng_.seed(sc.get<uint64_t>(base + ".seed"));
   }
   if (!ctx.run_dir().empty()) trace_.open(ctx.run_dir() / (me.name + ".trace"));
@@ -117,6 +118,8 @@ void TestParticipantNode::step(NodeContext& ctx, const StepInfo& s) {
 }
 
 void TestParticipantNode::finish(NodeContext& ctx, bool completed) {
+  // A slow writer of results (finish_s after STOP): the master waits for it to leave.
+  if (completed && finish_s_ > 0) std::this_thread::sleep_for(std::chrono::duration<double>(finish_s_));
   ctx.log().info("finished ({}): final value {}, digest {:016x}", completed ? "complete" : "aborted", value_, digest_);
   if (!ctx.run_dir().empty()) {
     std::ofstream f(ctx.run_dir() / (ctx.self().name + ".digest"));

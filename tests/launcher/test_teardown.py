@@ -13,6 +13,9 @@ that no other test's fixed domain is used).
      master), the launcher kills the master, exits non-zero, and nothing is left.
   3. A DDS campaign (two reduced-receiver federations at once) interrupted by SIGTERM:
      exit 130, no further run started, no process of any run left.
+  4. The time master stopped right after its STOP result record (a crash in the teardown
+     after a completed run): the launcher kills it, exits 0, summary.json completed with
+     the crash in teardown.crashes, the console says so.
 
 The times (ABORT to launcher return, hang to launcher return) are printed, not asserted.
 
@@ -154,6 +157,48 @@ with tempfile.TemporaryDirectory(prefix="aar-test-teardown-") as d:
               f"{label}: every participant exited 6 (lost the time master): {codes}")
         if t_stop:
             hang_to_return.append(t_ret - t_stop)
+
+    # 4. A crash after a completed run is a teardown crash, not a failed run: counter-c
+    #    takes 3 s to write its results after STOP (test.finish_s), so the master waits
+    #    for it to leave; meanwhile the master is stopped (SIGSTOP) after its STOP result
+    #    record. The launcher kills it at once (its results are complete), reports the
+    #    crash and exits 0; counter-c completes.
+    label = "crash"
+    out = Path(d) / label
+    scen = scenario(d, "tdc").read_text().replace("duration_s: 60", "duration_s: 2").replace(
+        "initial: 3, work_us: 2000}", "initial: 3, work_us: 2000, finish_s: 3}")
+    (Path(d) / "tdc.yaml").write_text(scen)
+    p = subprocess.Popen(["/usr/bin/python3", str(SRC / "deploy/launcher/aarsim.py"), "--build", str(BUILD), "run",
+                          str(Path(d) / "tdc.yaml"), "--out", str(out), "--no-plots", "--quiet"],
+                         stderr=subprocess.PIPE, text=True)
+    until = time.monotonic() + 120
+    pid = None
+    while time.monotonic() < until and p.poll() is None:
+        pid = pid or pid_of(out, "time-master")
+        try:
+            if pid and any(json.loads(x).get("state") == "stop" for x in (out / "run.jsonl").read_text().splitlines()
+                           if x.strip().endswith("}")):
+                break
+        except OSError:
+            pass
+        time.sleep(0.01)
+    check(pid is not None and not (out / "counter-c.finished").exists(),
+          f"{label}: the master wrote STOP while counter-c was still writing its results")
+    if pid:
+        os.kill(pid, signal.SIGSTOP)
+    err = p.communicate(timeout=120)[1]
+    summ = json.loads((out / "summary.json").read_text())
+    td = summ.get("teardown") or {}
+    check(p.returncode == 0, f"{label}: a run whose master crashed after STOP exits 0 ({p.returncode}: {err[-800:]})")
+    check(summ["completed"] is True and summ["failure"] is None and summ["run"]["state"] == "stop",
+          f"{label}: summary.json completed, no failure, run state stop")
+    check([c["participant"] for c in td.get("crashes", [])] == ["time-master"] and
+          "SIGKILL" in td["crashes"][0]["reason"], f"{label}: summary.json teardown.crashes names the master ({td})")
+    check("completed, results complete; then the teardown crashed: time-master" in err,
+          f"{label}: the console says what happened ({err[-800:]})")
+    check((out / "counter-c.finished").exists() and summ["exit_codes"]["counter-c"] == 0,
+          f"{label}: counter-c wrote its results and exited 0")
+    check(not processes_of(out), f"{label}: no process of the run left")
 
     # 3. A campaign of DDS runs (two at once) interrupted by SIGTERM: the runs under way
     #    are stopped, no further one starts, nothing is left.
