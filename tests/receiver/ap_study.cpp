@@ -10,6 +10,7 @@
 #include <sstream>
 #include <string>
 
+#include "autopilot_env.h"
 #include "envelope_grid.h"
 #include "station_keeping.h"
 
@@ -19,22 +20,7 @@ using namespace aar::receiver::test;
 static AutopilotConfig config(Maneuverability cls) {
   AutopilotConfig a;
   a.cls = cls;
-  auto read = [](const char* name, double* v, int n) {
-    const char* e = std::getenv(name);
-    if (!e) return false;
-    std::stringstream ss(e);
-    for (int i = 0; i < n; ++i) ss >> v[i];
-    return true;
-  };
-  AutopilotWeights w = class_weights(cls);
-  bool any = read("AAR_QLON", w.q_lon.data(), 10);
-  any |= read("AAR_RLON", w.r_lon.data(), 2);
-  any |= read("AAR_QLAT", w.q_lat.data(), 9);
-  any |= read("AAR_RLAT", w.r_lat.data(), 2);
-  if (any) {
-    a.custom_weights = true;
-    a.weights = w;
-  }
+  env_weights(a);
   return a;
 }
 

@@ -14,38 +14,25 @@
 #include <string>
 #include <vector>
 
+#include "autopilot_env.h"
 #include "f16_receiver.h"
 
 using namespace aar::receiver;
+using namespace aar::receiver::test;
 
 // --sine CLASS AY AZ PERIOD T_END: synthetic drogue oscillation (y sin, z sin(+1 rad)),
 // reference and its exact velocity, still air; prints the amplitude ratio and error.
 // Study overrides from the environment: AAR_QLON (10 values), AAR_RLON (2), AAR_QLAT (9),
 // AAR_RLAT (2), AAR_WREF (command filter bandwidth), AAR_ZREF (its damping).
 static void env_overrides(AutopilotConfig& a) {
-  auto read = [](const char* name, double* v, int n) {
-    const char* e = std::getenv(name);
-    if (!e) return false;
-    std::stringstream ss(e);
-    for (int i = 0; i < n; ++i) ss >> v[i];
-    return true;
-  };
-  AutopilotWeights w = class_weights(a.cls);
-  bool any = read("AAR_QLON", w.q_lon.data(), 10);
-  any |= read("AAR_RLON", w.r_lon.data(), 2);
-  any |= read("AAR_QLAT", w.q_lat.data(), 9);
-  any |= read("AAR_RLAT", w.r_lat.data(), 2);
-  if (any) {
-    a.custom_weights = true;
-    a.weights = w;
-  }
+  env_weights(a);
   double g = 0;
-  if (read("AAR_EULER", &g, 1)) a.euler_rate_feedback = g != 0;
+  if (env_values("AAR_EULER", &g, 1)) a.euler_rate_feedback = g != 0;
   double wr = 0, zr = 0;
-  if (read("AAR_WREF", &wr, 1)) {
+  if (env_values("AAR_WREF", &wr, 1)) {
     a.custom_reference_model = true;
     a.reference_bandwidth = wr;
-    a.reference_damping = read("AAR_ZREF", &zr, 1) ? zr : 1.0;
+    a.reference_damping = env_values("AAR_ZREF", &zr, 1) ? zr : 1.0;
   }
 }
 

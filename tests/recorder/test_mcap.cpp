@@ -18,6 +18,18 @@ namespace {
 using aar::recorder::mcap::Writer;
 using aar::recorder::CdrCodec;
 
+// TestSignal of participant p stamped k, at t = k * 0.01 s, of run 7.
+aar::msg::TestSignal test_signal(uint32_t k, uint16_t p, int64_t value, double real_value) {
+  aar::msg::TestSignal s;
+  s.header().run_id(7);
+  s.header().step(k);
+  s.header().sim_time(k * 0.01);
+  s.participant(p);
+  s.value(value);
+  s.real_value(real_value);
+  return s;
+}
+
 struct Written {
   uint64_t messages = 0;
   std::vector<std::pair<uint64_t, uint64_t>> closed;  // (file bytes, messages) after each chunk
@@ -51,14 +63,7 @@ Written write_sample_file(const std::string& path, uint64_t chunk_bytes = 4096) 
     const double t = k * 0.01;
     const uint64_t ns = aar::recorder::sim_time_ns(t);
     for (uint16_t p = 1; p <= 2; ++p) {
-      aar::msg::TestSignal s;
-      s.header().run_id(7);
-      s.header().step(k);
-      s.header().sim_time(t);
-      s.participant(p);
-      s.value(1000LL * k + p);
-      s.real_value(0.5 * k + p);
-      const auto& pl = ts.encode(s);
+      const auto& pl = ts.encode(test_signal(k, p, 1000LL * k + p, 0.5 * k + p));
       w.write_message(c1, ns, ns, pl.data, pl.length);
       note();
     }
@@ -230,14 +235,7 @@ void write_tool_file(const std::string& path) {
     const double t = k * 0.01;
     const uint64_t ns = aar::recorder::sim_time_ns(t);
     for (uint16_t p = 1; p <= 2; ++p) {
-      aar::msg::TestSignal s;
-      s.header().run_id(7);
-      s.header().step(k);
-      s.header().sim_time(t);
-      s.participant(p);
-      s.value(-1000LL * k - p);
-      s.real_value(0.1 * k + p);
-      const auto& pl = ts.encode(s);
+      const auto& pl = ts.encode(test_signal(k, p, -1000LL * k - p, 0.1 * k + p));
       w.write_message(c1, ns, ns, pl.data, pl.length);
     }
     aar::msg::GuidanceCommand g;

@@ -109,7 +109,8 @@ function account(report, channel, schema, msg) {
   if (payloadTopics.has(topic)) (report.payloads[topic] = report.payloads[topic] || {})[`${step}:${key}`] = hex(msg.data);
 }
 
-async function indexed() {
+// The file opened for McapIndexedReader (reads by offset); the caller closes fd.
+async function openIndexed() {
   const fd = fs.openSync(file, "r");
   const size = fs.fstatSync(fd).size;
   const readable = {
@@ -121,6 +122,11 @@ async function indexed() {
     },
   };
   const reader = await McapIndexedReader.Initialize({ readable });
+  return { fd, reader };
+}
+
+async function indexed() {
+  const { fd, reader } = await openIndexed();
   const report = makeReport();
   report.mode = "indexed";
   report.profile = reader.header.profile;
@@ -240,17 +246,7 @@ function namedEnums(defs, typeName, value) {
 }
 
 async function decode() {
-  const fd = fs.openSync(file, "r");
-  const size = fs.fstatSync(fd).size;
-  const readable = {
-    size: async () => BigInt(size),
-    read: async (offset, length) => {
-      const b = Buffer.alloc(Number(length));
-      fs.readSync(fd, b, 0, Number(length), Number(offset));
-      return new Uint8Array(b.buffer, b.byteOffset, b.byteLength);
-    },
-  };
-  const reader = await McapIndexedReader.Initialize({ readable });
+  const { fd, reader } = await openIndexed();
   const report = { mode: "decode", messages: [], channels: {} };
   const parsed = new Map();
   for await (const msg of reader.readMessages()) {
