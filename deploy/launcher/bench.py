@@ -453,8 +453,21 @@ def run_measured(build, scenario, run_dir, domain=None, in_process=False, interv
     except federation.ScenarioInvalid as e:
         res["why"] = f"scenario {scenario} refused: {e}"
         return res
+    lock = None
+    if not in_process:
+        # The run's DDS domain, locked as `deploy/aar run` does (domains.py); busy: a free one.
+        import domains
+        who = {"run_dir": str(run_dir), "scenario": info["name"]}
+        try:
+            lock = domains.take(build, int(domain if domain is not None else info["domain"]), who)
+            domain = int(domain if domain is not None else info["domain"])
+        except domains.DomainBusy as e:
+            note(f"{e}; taking a free domain")
+            domain, lock = domains.take_free(build, who)
     fed = federation.Federation(build, run_dir / "scenario.yaml", run_dir, info, domain=domain,
                                 show_progress=False, in_process=in_process)
+    if lock is not None:
+        fed.pass_fds = (lock.fd,)
     sampler = _Sampler(fed, interval, series)
     try:
         fed.start()
@@ -466,6 +479,8 @@ def run_measured(build, scenario, run_dir, domain=None, in_process=False, interv
     finally:
         if sampler.is_alive():
             sampler.stop()
+        if lock is not None:
+            lock.release()
     ms = fed.master_summary or {}
     res.update(wall_s=fed.wall, master_wall_s=ms.get("wall_s", NAN), sim_s=ms.get("sim_time_s", NAN),
                steps=ms.get("steps", 0), hwm_kb=dict(sampler.hwm), series=sampler.series or [],
