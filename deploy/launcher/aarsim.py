@@ -86,7 +86,12 @@ def take_domain(build, domain, preferred, run_dir, info, eff, host, quiet):
             return int(info["domain"]), domains.take(build, int(info["domain"]), who, qos), ""
         except domains.DomainBusy as e:
             note = f"the scenario's run.domain: {e}"
-    dom, lock = domains.take_free(build, who, qos)
+    skipped = []
+    dom, lock = domains.take_free(build, who, qos, skipped=skipped)
+    if not quiet:
+        for x in skipped:
+            if "already active there" in x:  # participants of a run not locked here (another host)
+                print(f"aar run: skipped: {x}", file=sys.stderr)
     return dom, lock, note
 
 

@@ -19,7 +19,8 @@ Without --domain (and without run.domain in the scenario) the launcher takes the
 domain of the automatic range that passes both checks. An explicit domain that is busy
 is refused before anything starts, naming the other run.
 
-Environment: AAR_LOCK_DIR (default /tmp/aarsim-locks, shared by every user: mode 1777),
+Environment: AAR_LOCK_DIR (default /tmp/aarsim-locks/net-<network namespace inode>,
+shared by every user of the namespace: mode 1777),
 AAR_DOMAIN_RANGE (automatic range, "LO-HI", default 0-99; the tests' fixed domains are
 100-232), AAR_DOMAIN_PROBE_S (probe time, default 0.6 s; 0 switches the probe off).
 """
@@ -42,7 +43,16 @@ class DomainBusy(Exception):
 
 
 def lock_dir():
-    return Path(os.environ.get("AAR_LOCK_DIR") or DEFAULT_LOCK_DIR)
+    """$AAR_LOCK_DIR, else /tmp/aarsim-locks/net-<inode of this network namespace>: runs in
+    different network namespaces cannot meet over DDS (other addresses, no shared memory
+    between them), so each namespace has its own locks."""
+    if os.environ.get("AAR_LOCK_DIR"):
+        return Path(os.environ["AAR_LOCK_DIR"])
+    try:
+        ns = f"net-{os.stat('/proc/self/ns/net').st_ino}"
+    except OSError:
+        ns = "net-unknown"
+    return Path(DEFAULT_LOCK_DIR) / ns
 
 
 def auto_range():
@@ -79,8 +89,9 @@ def _open_shared(path, mode=0o666):
 def _ensure_dir(d):
     try:
         d.mkdir(parents=True, exist_ok=True)
-        if d.stat().st_uid == os.geteuid():
-            os.chmod(d, 0o1777)
+        for x in (d.parent, d) if d.parent == Path(DEFAULT_LOCK_DIR) else (d,):
+            if x.stat().st_uid == os.geteuid():
+                os.chmod(x, 0o1777)
     except OSError as e:
         raise DomainBusy(f"lock directory {d}: {e.strerror} (set AAR_LOCK_DIR to a writable directory)")
 
@@ -185,10 +196,11 @@ def take(build, domain, info, qos_profile="local", check_network=True):
     return lk
 
 
-def take_free(build, info, qos_profile="local", check_network=True):
-    """The first domain of the automatic range that no run uses: (domain, Lock)."""
+def take_free(build, info, qos_profile="local", check_network=True, skipped=None):
+    """The first domain of the automatic range that no run uses: (domain, Lock). Appends
+    why each busy domain was skipped to `skipped` (a list) if given."""
     lo, hi = auto_range()
-    skipped = []
+    skipped = [] if skipped is None else skipped
     for dom in range(lo, hi + 1):
         try:
             return dom, take(build, dom, info, qos_profile, check_network)

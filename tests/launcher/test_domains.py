@@ -62,7 +62,7 @@ lo, hi = domains.auto_range()
 check(hi - lo + 1 >= 3, f"AAR_DOMAIN_RANGE {lo}-{hi} holds at least 3 domains")
 with tempfile.TemporaryDirectory(prefix="aar-test-domains-") as d:
     doc = yaml.safe_load((SRC / "deploy/scenarios/reduced.yaml").read_text())
-    doc["run"]["duration_s"] = 12.0
+    doc["run"]["duration_s"] = 40.0  # long enough that run a still holds its domain when c asks for it
     doc["run"].pop("domain", None)
     doc["receivers"][0]["guidance"]["attempts"] = 1
     scen = Path(d) / "two.yaml"
@@ -95,6 +95,7 @@ with tempfile.TemporaryDirectory(prefix="aar-test-domains-") as d:
         dom, h = held
         c = launcher(scen, Path(d) / "c", "--domain", str(dom))
         err_c = c.communicate(timeout=120)[1]
+        check(a.poll() is None, "run a was still running when the third launcher asked for its domain")
         check(c.returncode == 2, f"--domain {dom} (busy) exits 2 ({c.returncode}: {err_c[-800:]})")
         check(f"DDS domain {dom} is in use" in err_c and str(Path(d) / "a") in err_c and f"pid {h['pid']}" in err_c,
               f"the refusal names the other run's folder and pid ({err_c[-800:]})")
@@ -104,6 +105,10 @@ with tempfile.TemporaryDirectory(prefix="aar-test-domains-") as d:
     check(a.returncode == 0 and b.returncode == 0,
           f"both concurrent runs exit 0 ({a.returncode}: {err_a[-1500:]} / {b.returncode}: {err_b[-1500:]})")
     da, db = domain_of(err_a), domain_of(err_b)
+    for r, e in (("a", err_a), ("b", err_b)):
+        for x in e.splitlines():
+            if "skipped" in x:
+                print(f"run {r}: {x}")
     check(da is not None and db is not None and da != db and lo <= da <= hi and lo <= db <= hi,
           f"the two runs took different free domains ({da}, {db})")
     for r, dm in (("a", da), ("b", db)):
