@@ -37,7 +37,8 @@ IDL = ROOT / "idl" / "aar.idl"
 # The lockstep protocol's own topics: no node declares them (the runtime and the time
 # master speak them for every node), so their rows are fixed here.
 PROTOCOL_ROWS = [
-    ("aar/Join", "Join", "`participant` (roster index)", "every participant", "time master"),
+    ("aar/Join", "Join", "`participant` (roster index)", "every participant, the time master included",
+     "time master, every aarsim participant (\"Owners\")"),
     ("aar/Tick", "Tick", "—", "time master", "every participant"),
     ("aar/StepDone", "StepDone", "`participant`", "every participant", "time master"),
 ]

@@ -1,6 +1,7 @@
 #include "aar/dds.h"
 
 #include <dlfcn.h>
+#include <unistd.h>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/log/Log.hpp>
@@ -92,23 +93,39 @@ void route_fastdds_log_once(const std::shared_ptr<spdlog::logger>& log) {
   });
 }
 
-// What a secure participant learns about the others: a participant that offers no DDS
-// Security identity or no permissions is ignored by Fast DDS without a word, and a
-// failed handshake only reaches Fast DDS's log; both are logged here, with the remote
-// participant's name as it announced itself (unauthenticated, so only a hint).
-class SecurityListener : public dds::DomainParticipantListener {
+}  // namespace
+
+// What a participant learns about the others at discovery: name and, for aarsim
+// participants, pid and host (properties aar.pid, aar.host), for messages about writers
+// outside the roster. With security: a participant that offers no DDS Security identity
+// or no permissions is ignored by Fast DDS without a word, and a failed handshake only
+// reaches Fast DDS's log; both are logged here, with the remote participant's name as
+// it announced itself (unauthenticated, so only a hint).
+class Participant::Listener : public dds::DomainParticipantListener {
  public:
-  explicit SecurityListener(std::shared_ptr<spdlog::logger> log) : log_(std::move(log)) {}
+  Listener(std::shared_ptr<spdlog::logger> log, bool secure) : log_(std::move(log)), secure_(secure) {}
 
   void on_participant_discovery(dds::DomainParticipant*, eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
     using S = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
-    if (!log_ || info.status != S::DISCOVERED_PARTICIPANT) return;
+    if (info.status != S::DISCOVERED_PARTICIPANT) return;
     const std::string g = prefix(info.info.m_guid.guidPrefix);
     const std::string n = info.info.m_participantName.to_string();
+    std::string pid, host;
+    for (const auto& p : info.info.m_properties) {
+      const std::string k = p.first();
+      if (k == "aar.pid" || k == "__Pid") pid = p.second();
+      if (k == "aar.host" || k == "__Hostname") host = p.second();
+    }
+    std::string d = n.empty() ? std::string() : "participant name '" + n + "'";
+    if (!pid.empty()) d += (d.empty() ? "" : ", ") + ("pid " + pid + (host.empty() ? "" : " on " + host));
     {
       std::lock_guard<std::mutex> lock(m_);
       names_[g] = n;
+      std::array<uint8_t, 12> key{};
+      for (size_t i = 0; i < key.size(); ++i) key[i] = info.info.m_guid.guidPrefix.value[i];
+      described_[key] = d;
     }
+    if (!secure_ || !log_) return;
     if (info.info.identity_token_.class_id().empty()) {
       log_->warn("DDS security: REFUSED remote participant '{}' ({}): it offers no DDS Security identity "
                  "(plain DDS); it can neither read nor write this run's topics", n, g);
@@ -145,6 +162,12 @@ class SecurityListener : public dds::DomainParticipantListener {
     }
   }
 
+  std::string describe(const std::array<uint8_t, 12>& p) const {
+    std::lock_guard<std::mutex> lock(m_);
+    auto it = described_.find(p);
+    return it == described_.end() ? std::string() : it->second;
+  }
+
  private:
   static std::string prefix(const eprosima::fastrtps::rtps::GuidPrefix_t& p) {
     std::ostringstream o;
@@ -152,10 +175,14 @@ class SecurityListener : public dds::DomainParticipantListener {
     return o.str();
   }
   std::shared_ptr<spdlog::logger> log_;
-  std::mutex m_;
+  bool secure_;
+  mutable std::mutex m_;
   std::map<std::string, std::string> names_;
+  std::map<std::array<uint8_t, 12>, std::string> described_;
   std::set<std::string> refused_;
 };
+
+namespace {
 
 std::string file_uri(const std::string& path) {
   return "file://" + std::filesystem::absolute(path).string();
@@ -235,8 +262,16 @@ Participant::Participant(int domain, const std::string& qos_profile, const std::
       props.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions", file_uri(security.permissions));
     }
     props.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
-    listener_ = std::make_unique<SecurityListener>(security.log);
   }
+  // Who we are, for the others' messages about writers (propagated in discovery).
+  {
+    char host[256] = {0};
+    gethostname(host, sizeof host - 1);
+    auto& props = pq.properties().properties();
+    props.emplace_back("aar.pid", std::to_string(getpid()), true);
+    props.emplace_back("aar.host", host, true);
+  }
+  listener_ = std::make_unique<Listener>(security.log, security.enabled);
   participant_ = f->create_participant(domain, pq, listener_.get(), dds::StatusMask::none());
   if (!participant_) {
     if (security.enabled) {
@@ -310,6 +345,17 @@ dds::DataReader* Participant::create_reader(dds::Topic* t, const char* profile) 
 void Participant::remove_reader(dds::DataReader* r) {
   r->delete_contained_entities();
   subscriber_->delete_datareader(r);
+}
+
+std::string Participant::describe_remote(const std::array<uint8_t, 12>& prefix) const {
+  return listener_ ? listener_->describe(prefix) : std::string();
+}
+
+std::array<uint8_t, 12> Participant::prefix() const {
+  std::array<uint8_t, 12> p{};
+  const auto& g = participant_->guid().guidPrefix;
+  for (size_t i = 0; i < p.size(); ++i) p[i] = g.value[i];
+  return p;
 }
 
 std::string handle_to_string(const dds::InstanceHandle_t& h) {

@@ -103,6 +103,18 @@ class InProcessComposition {
       std::string refusal;
       std::string why = master.on_join(j, writer(i), &refusal);
       if (!why.empty() || !refusal.empty()) return fail(nullptr, why.empty() ? refusal : why);
+      for (auto& m : members_) m.core->on_join(j, writer(i));
+    }
+    {  // the time master of the roster: the composition's own master (no Ticks from elsewhere)
+      for (const auto& e : sc_.roster()) {
+        if (e.role != "time_master") continue;
+        msg::Join j;
+        lockstep::stamp(j.header(), sc_.run_id(), 0, sc_.dt());
+        j.participant(e.index);
+        j.name(e.name);
+        j.role(e.role);
+        for (auto& m : members_) m.core->on_join(j, writer(members_.size()));
+      }
     }
 
     const auto t0 = Clock::now();
@@ -136,6 +148,8 @@ class InProcessComposition {
           if (!why.empty()) return fail(&m, why);
         }
       }
+      for (auto& x : members_)
+        if (!x.core->conflict().empty()) return fail(&x, x.core->conflict());
       for (size_t i = 0; i < members_.size(); ++i) {
         Member& m = members_[i];
         const auto k = m.core->runnable();
@@ -144,6 +158,8 @@ class InProcessComposition {
         std::string err = m.core->call_step(*k);
         const double wall = std::chrono::duration<double>(Clock::now() - ts).count();
         if (!err.empty()) return fail(&m, err);
+        for (auto& x : members_)
+          if (!x.core->conflict().empty()) return fail(&x, x.core->conflict());
         m.step_s += wall;
         if (auto r = m.core->stepped(*k, wall)) {
           std::string why = master.on_done(*r, writer(i), nullptr);
@@ -173,10 +189,12 @@ class InProcessComposition {
   }
 
  private:
+  // Member i's writers: its index in the "GUID prefix" (who it is) and in the entity id.
   static lockstep::WriterId writer(size_t i) {
     lockstep::WriterId w{};
-    w[14] = static_cast<uint8_t>(i >> 8);
-    w[15] = static_cast<uint8_t>(i);
+    w[10] = w[14] = static_cast<uint8_t>(i >> 8);
+    w[11] = w[15] = static_cast<uint8_t>(i);
+    w[0] = 1;  // never all zero
     return w;
   }
 
@@ -193,9 +211,11 @@ class InProcessComposition {
           if (!in) continue;
           auto* core = b.core.get();
           auto* blog = &b.ports->log();
-          out->add_sink([in, core, blog](T& s) {
-            std::string why = in->accept(s, core->policy());
-            if (!why.empty()) blog->warn("refused input: {}", why);
+          const auto w = writer(static_cast<size_t>(&a - &members_[0]));
+          out->add_sink([in, core, blog, w](T& s) {
+            auto v = core->take(*in, s, w);
+            if (v.kind == lockstep::Verdict::refused && core->last_refusal_count() == 1)
+              blog->warn("refused input: {} (further refusals of this kind are only counted)", v.message);
           });
         }
       });

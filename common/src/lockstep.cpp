@@ -5,6 +5,8 @@
 #include <climits>
 #include <cstdio>
 
+#include <nlohmann/json.hpp>
+
 namespace aar {
 
 namespace detail {
@@ -31,6 +33,122 @@ std::string to_string(const WriterId& w) {
   return s;
 }
 
+std::string to_string(const Prefix& p) {
+  std::string s;
+  char b[4];
+  for (size_t i = 0; i < p.size(); ++i) {
+    std::snprintf(b, sizeof b, "%02x", p[i]);
+    s += b;
+    if (i % 4 == 3 && i + 1 < p.size()) s += '.';
+  }
+  return s;
+}
+
+// ---- refusals ---------------------------------------------------------------------
+
+std::string RefusalCounts::summary() const {
+  std::string s;
+  for (const auto& [k, e] : counts_)
+    s += (s.empty() ? "" : ", ") + k.first + " " + k.second + " " + std::to_string(e.n);
+  return s;
+}
+
+std::string RefusalCounts::json() const {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& [k, e] : counts_) j[k.first][k.second] = e.n;
+  return j.dump();
+}
+
+std::optional<std::vector<uint32_t>> scenario_keys(const Scenario& sc, const std::string& topic) {
+  std::vector<uint32_t> k;
+  auto add = [&k](const std::vector<uint16_t>& ids) { k.insert(k.end(), ids.begin(), ids.end()); };
+  if (topic == TopicTraits<msg::TankerState>::name) {
+    k.push_back(1);
+  } else if (topic == TopicTraits<msg::DrogueState>::name) {
+    add(sc.drogue_ids());
+  } else if (topic == TopicTraits<msg::WindSample>::name) {
+    for (auto d : sc.drogue_ids()) k.push_back(wind_key(msg::BODY_DROGUE, d));
+    for (auto r : sc.receiver_ids()) k.push_back(wind_key(msg::BODY_RECEIVER, r));
+  } else if (topic == TopicTraits<msg::ReceiverState>::name || topic == TopicTraits<msg::RelativeMeasurement>::name ||
+             topic == TopicTraits<msg::GuidanceCommand>::name || topic == TopicTraits<msg::DockingEvent>::name) {
+    add(sc.receiver_ids());
+  } else if (topic == TopicTraits<msg::TestSignal>::name || topic == TopicTraits<msg::Join>::name ||
+             topic == TopicTraits<msg::StepDone>::name) {
+    for (const auto& e : sc.roster()) k.push_back(e.index);
+  } else {
+    return std::nullopt;
+  }
+  return k;
+}
+
+// ---- owners -----------------------------------------------------------------------
+
+Owners::Owners(uint32_t run_id, const std::vector<RosterEntry>& roster) : run_id_(run_id) {
+  uint16_t top = 0;
+  for (const auto& e : roster) {
+    expected_[e.index] = e;
+    top = std::max(top, e.index);
+  }
+  seen_.assign(static_cast<size_t>(top) + 1, false);
+}
+
+bool Owners::on_join(const msg::Join& j, const WriterId& writer) {
+  if (j.header().run_id() != run_id_) return false;
+  auto it = expected_.find(j.participant());
+  if (it == expected_.end() || it->second.name != j.name().to_string() || it->second.role != j.role().to_string())
+    return false;
+  const Prefix p = prefix_of(writer);
+  Who w;
+  w.index = j.participant();
+  w.name = it->second.name;
+  w.role = it->second.role;
+  w.host = j.host().to_string();
+  w.pid = j.pid();
+  last_ = nullptr;
+  last_prefix_ = nullptr;
+  who_[p] = w;
+  if (!seen_[w.index]) {
+    seen_[w.index] = true;
+    ++identified_;
+  }
+  return true;
+}
+
+std::string Owners::missing() const {
+  std::string s;
+  for (const auto& [i, e] : expected_)
+    if (!seen_[i]) s += (s.empty() ? "'" : ", '") + e.name + "' (" + e.role + ")";
+  return s;
+}
+
+std::string Owners::describe(const Prefix& p) const {
+  if (const Who* w = who(p))
+    return "'" + w->name + "' (#" + std::to_string(w->index) + ", GUID prefix " + to_string(p) + ", pid " +
+           std::to_string(w->pid) + " on " + w->host + ")";
+  std::string extra = describe_unknown ? describe_unknown(p) : std::string();
+  return "GUID prefix " + to_string(p) + " (not a roster participant" + (extra.empty() ? "" : ", " + extra) + ")";
+}
+
+std::string Owners::check(const char* topic, uint32_t key, uint32_t stamp, const WriterId& writer,
+                          std::optional<Prefix>& owner) const {
+  const Prefix p = prefix_of(writer);
+  if (owner && *owner == p) return {};
+  const std::string head = std::string("conflicting samples on ") + topic + " key " + std::to_string(key) + " stamp " +
+                           std::to_string(stamp) + ": a sample from ";
+  if (!who(p))
+    return head + describe(p) + (owner ? ", whose owner is " + describe(*owner) : std::string(", which has no owner yet"));
+  if (!owner) {
+    owner = p;
+    return {};
+  }
+  return head + describe(p) + ", which is not its owner " + describe(*owner);
+}
+
+std::string Owners::twice(const char* topic, uint32_t key, uint32_t stamp, const Prefix& owner) const {
+  return std::string("conflicting samples on ") + topic + " key " + std::to_string(key) + " stamp " +
+         std::to_string(stamp) + ": two different samples from its owner " + describe(owner);
+}
+
 // ---- Participant ------------------------------------------------------------------
 
 Participant::Participant(detail::Ports& ports, Node& node, NodeContext& ctx)
@@ -39,9 +157,24 @@ Participant::Participant(detail::Ports& ports, Node& node, NodeContext& ctx)
       ctx_(ctx),
       run_id_(ports.scenario().run_id()),
       index_(ports.self().index),
+      owners_(ports.scenario().run_id(), ports.scenario().roster()),
       dt_(ports.scenario().dt()),
       end_(ports.scenario().end_step()),
-      window_(ports.scenario().get<int>("run.window_steps")) {}
+      window_(ports.scenario().get<int>("run.window_steps")) {
+  for (auto* in : ports_.inputs()) in->set_known_keys(scenario_keys(ports_.scenario(), in->topic()));
+}
+
+void Participant::on_join(const msg::Join& j, const WriterId& writer) {
+  if (!owners_.on_join(j, writer)) {
+    const bool foreign = j.header().run_id() != run_id_;
+    note(TopicTraits<msg::Join>::name,
+         Verdict{Verdict::refused, foreign ? refusal::foreign_run : refusal::unknown_key,
+                 foreign ? "aar/Join: a Join for run " + std::to_string(j.header().run_id()) + " (this run is " +
+                               std::to_string(run_id_) + ") from '" + j.name().to_string() + "': ignored"
+                         : "aar/Join: #" + std::to_string(j.participant()) + " '" + j.name().to_string() + "' (" +
+                               j.role().to_string() + ") is not in the roster: ignored"});
+  }
+}
 
 msg::StepDone Participant::make_report(int64_t stamp, msg::DoneStatus st, const std::string& message) const {
   msg::StepDone d;
@@ -87,12 +220,26 @@ std::string Participant::call(int64_t k) {
   return {};
 }
 
+std::string Participant::check_tick(const msg::Tick& t, const WriterId& writer) {
+  // The Tick's owner is the time master (the roster's time_master entry, by its Join).
+  std::string c;
+  const auto* w = owners_.who(prefix_of(writer));
+  if (w && w->role != "time_master")
+    c = "conflicting samples on aar/Tick stamp " + std::to_string(t.header().step()) + ": a Tick from " +
+        owners_.describe(prefix_of(writer)) + ", which is not the time master";
+  else
+    c = owners_.check(TopicTraits<msg::Tick>::name, 0, t.header().step(), writer, tick_owner_);
+  if (!c.empty()) note(TopicTraits<msg::Tick>::name, Verdict{Verdict::conflict, nullptr, c});
+  return c;
+}
+
 Participant::TickAction Participant::on_tick(const msg::Tick& t) {
   TickAction a;
   if (t.header().run_id() != run_id_) {
     a.kind = TickAction::ignored;
     a.message = "ignored a Tick for run " + std::to_string(t.header().run_id()) + " (this run is " +
                 std::to_string(run_id_) + "): another run on this domain?";
+    note(TopicTraits<msg::Tick>::name, Verdict{Verdict::refused, refusal::foreign_run, a.message});
     return a;
   }
   switch (t.state()) {
@@ -202,62 +349,103 @@ std::string Master::describe(const Peer& p) const {
   return s + ")";
 }
 
+std::string Master::describe_writer(const Prefix& pre) const {
+  for (const auto& [i, p] : peers_)
+    if (p.joined && prefix_of(p.join_writer) == pre)
+      return "'" + p.entry.name + "' (#" + std::to_string(i) + ", GUID prefix " + to_string(pre) + ", pid " +
+             std::to_string(p.pid) + " on " + p.host + ")";
+  std::string extra = describe_unknown ? describe_unknown(pre) : std::string();
+  return "GUID prefix " + to_string(pre) + " (not a roster participant" + (extra.empty() ? "" : ", " + extra) + ")";
+}
+
 std::string Master::on_join(const msg::Join& j, const WriterId& writer, std::string* refusal, bool* accepted) {
   if (accepted) *accepted = false;
-  if (j.header().run_id() != cfg_.run_id) {
-    if (refusal)
-      *refusal = "ignored a Join from '" + j.name().to_string() + "' for run " + std::to_string(j.header().run_id()) +
-                 " (this run is " + std::to_string(cfg_.run_id) + "): another run on domain " +
-                 std::to_string(cfg_.domain) + "?";
-    return {};
-  }
+  auto refuse = [&](const char* reason, const std::string& why) {
+    refusals_.add(TopicTraits<msg::Join>::name, reason, why);
+    if (refusal) *refusal = why;
+    return std::string();
+  };
+  if (j.header().run_id() != cfg_.run_id)
+    return refuse(refusal::foreign_run, "ignored a Join from '" + j.name().to_string() + "' for run " +
+                                            std::to_string(j.header().run_id()) + " (this run is " +
+                                            std::to_string(cfg_.run_id) + "): another run on domain " +
+                                            std::to_string(cfg_.domain) + "?");
   auto it = peers_.find(j.participant());
   if (it == peers_.end() || it->second.entry.name != j.name().to_string() ||
       it->second.entry.role != j.role().to_string()) {
-    if (refusal)
-      *refusal = "refused a Join: #" + std::to_string(j.participant()) + " '" + j.name().to_string() + "' (" +
-                 j.role().to_string() + ") is not in the roster of " + cfg_.origin;
-    return {};
+    if (it != peers_.end() && it->second.joined && prefix_of(it->second.join_writer) != prefix_of(writer))
+      return "conflicting samples on aar/Join key " + std::to_string(j.participant()) + " stamp " +
+             std::to_string(j.header().step()) + ": a Join as '" + j.name().to_string() + "' (" + j.role().to_string() +
+             ") from " + describe_writer(prefix_of(writer)) + " for the roster entry of " +
+             describe_writer(prefix_of(it->second.join_writer));
+    return refuse(refusal::unknown_key, "refused a Join: #" + std::to_string(j.participant()) + " '" +
+                                            j.name().to_string() + "' (" + j.role().to_string() +
+                                            ") is not in the roster of " + cfg_.origin);
   }
   Peer& p = it->second;
-  if (j.vehicle_id() != p.entry.vehicle_id) {
-    if (refusal)
-      *refusal = "refused a Join: #" + std::to_string(j.participant()) + " '" + j.name().to_string() +
-                 "' serves vehicle " + std::to_string(j.vehicle_id()) + ", but the roster of " + cfg_.origin +
-                 " gives it vehicle " + std::to_string(p.entry.vehicle_id);
-    return {};
-  }
+  if (j.vehicle_id() != p.entry.vehicle_id)
+    return refuse(refusal::unknown_key, "refused a Join: #" + std::to_string(j.participant()) + " '" +
+                                            j.name().to_string() + "' serves vehicle " +
+                                            std::to_string(j.vehicle_id()) + ", but the roster of " + cfg_.origin +
+                                            " gives it vehicle " + std::to_string(p.entry.vehicle_id));
   if (p.joined) {
-    if (p.join_writer != writer)
-      return "participant " + describe(p) + " joined a second time, from another writer (pid " +
-             std::to_string(j.pid()) + " on " + j.host().to_string() +
+    if (p.join_writer == writer) return {};
+    const bool recreated = phase_ == Phase::joining && prefix_of(p.join_writer) != prefix_of(writer) &&
+                           j.pid() == p.pid && j.host().to_string() == p.host;
+    if (!recreated)
+      return "participant " + describe(p) + " joined a second time, from another writer (" +
+             describe_writer(prefix_of(writer)) + ", pid " + std::to_string(j.pid()) + " on " + j.host().to_string() +
+             "; conflicting samples on aar/Join key " + std::to_string(j.participant()) +
              "): one process per roster entry; stop the duplicate";
-    return {};
+    // The same process made a fresh DDS participant before INIT (a security handshake
+    // that did not complete): its new Join replaces the first.
+    ++p.recreations;
+    p.has_done_writer = false;
   }
   p.joined = true;
   p.pid = j.pid();
   p.host = j.host().to_string();
   p.join_writer = writer;
   if (accepted) *accepted = true;
+  if (p.early_done) {
+    msg::StepDone d = *p.early_done;
+    p.early_done.reset();
+    return on_done(d, p.early_writer, refusal);
+  }
   return {};
 }
 
 std::string Master::on_done(const msg::StepDone& d, const WriterId& writer, std::string* refusal) {
-  if (d.header().run_id() != cfg_.run_id) return {};
+  if (d.header().run_id() != cfg_.run_id) {
+    refusals_.add(TopicTraits<msg::StepDone>::name, refusal::foreign_run,
+                  "ignored a StepDone for run " + std::to_string(d.header().run_id()));
+    return {};
+  }
   auto it = peers_.find(d.participant());
   if (it == peers_.end()) {
-    if (refusal) *refusal = "ignored a StepDone from roster index " + std::to_string(d.participant()) +
+    const std::string why = "ignored a StepDone from roster index " + std::to_string(d.participant()) +
                             " (not in the roster)";
+    refusals_.add(TopicTraits<msg::StepDone>::name, refusal::unknown_key, why);
+    if (refusal) *refusal = why;
     return {};
   }
   Peer& p = it->second;
+  if (!p.joined) {  // its Join may still be on the way: judged when it comes
+    p.early_done = d;
+    p.early_writer = writer;
+    return {};
+  }
+  const auto stamp = static_cast<int64_t>(d.header().step());
+  if (prefix_of(writer) != prefix_of(p.join_writer))
+    return "conflicting samples on aar/StepDone key " + std::to_string(d.participant()) + " stamp " +
+           std::to_string(stamp) + ": a sample from " + describe_writer(prefix_of(writer)) +
+           ", which is not its owner " + describe_writer(prefix_of(p.join_writer));
   if (p.has_done_writer && p.done_writer != writer)
     return "participant " + describe(p) + " answers from two StepDone writers (" + to_string(p.done_writer) + ", " +
            to_string(writer) + "): two processes run as one roster entry; stop the duplicate";
   p.done_writer = writer;
   p.has_done_writer = true;
   if (d.status() == msg::DONE_ERROR) return "participant " + describe(p) + " failed: " + d.message().to_string();
-  const auto stamp = static_cast<int64_t>(d.header().step());
   if (stamp > max_stamp_)
     return "participant " + describe(p) + " reported outputs stamped " + std::to_string(stamp) +
            (max_stamp_ < 0 ? std::string(" before INIT")

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include <fastdds/dds/subscriber/ReadCondition.hpp>
+#include <nlohmann/json.hpp>
 
 #include "aar/cli.h"
 #include "aar/exit_codes.h"
@@ -31,6 +32,12 @@ std::string host_name() {
   char buf[256] = {0};
   gethostname(buf, sizeof buf - 1);
   return buf;
+}
+
+lockstep::WriterId writer_id(const dds::SampleInfo& info) {
+  lockstep::WriterId w{};
+  for (size_t i = 0; i < w.size(); ++i) w[i] = info.publication_handle.value[i];
+  return w;
 }
 
 std::atomic<bool> g_stop_signal{false};
@@ -56,12 +63,20 @@ class DdsRuntime {
     }
   }
 
-  int run();
+  int run() {
+    int code = run_loop();
+    write_refusals();
+    return code;
+  }
 
  private:
+  int run_loop();
   void attach_reader(dds::DataReader* r, bool control = false);
   void connect_ports();
   void drain();
+  void take_joins();
+  void note(const char* topic, const lockstep::Verdict& v);
+  void write_refusals();
   void send(const msg::StepDone& d);
   int wait_for_abort(int code);
   void mark_finished(int64_t step);
@@ -80,11 +95,14 @@ class DdsRuntime {
   detail::Ports ports_;
   NodeContext ctx_;
   std::unique_ptr<lockstep::Participant> core_;
-  std::vector<std::function<void(const lockstep::StampPolicy&, std::vector<std::string>&)>> drains_;
+  std::vector<std::function<void()>> drains_;
   dds::WaitSet waitset_;       // control and input readers
   dds::WaitSet tick_waitset_;  // the Tick reader only
   std::vector<std::pair<dds::DataReader*, dds::ReadCondition*>> read_conditions_;
   dds::DataReader* tick_reader_ = nullptr;
+  dds::DataReader* join_reader_ = nullptr;
+  std::map<lockstep::WriterId, msg::Tick> unchecked_ticks_;  // Ticks of this run by writer, not yet checked
+  std::optional<msg::Tick> newest_tick_;
   dds::DataWriter* join_writer_ = nullptr;
   dds::DataWriter* done_writer_ = nullptr;
   // Profile of steps 0 .. end - 1 [s]: in the step call (model + writes), DDS writes,
@@ -113,10 +131,9 @@ void DdsRuntime::connect_ports() {
     if (auto* in = ports_.find_input<T>()) {
       dds::DataReader* r = dds_.reader<T>();
       attach_reader(r);
-      drains_.push_back([r, in](const lockstep::StampPolicy& policy, std::vector<std::string>& refusals) {
+      drains_.push_back([this, r, in] {
         take_all<T>(r, [&](const T& s, const dds::SampleInfo& info) {
-          std::string why = in->accept(s, policy, [&] { return handle_to_string(info.publication_handle); });
-          if (!why.empty()) refusals.push_back(std::move(why));
+          note(TopicTraits<T>::name, core_->take(*in, s, writer_id(info)));
         });
       });
     }
@@ -132,13 +149,50 @@ void DdsRuntime::connect_ports() {
   });
 }
 
+// Inputs are taken only once every roster participant is identified (its Join seen):
+// until then a writer cannot be told from a stranger, and the samples wait in the readers.
 void DdsRuntime::drain() {
-  std::vector<std::string> refusals;
+  if (!core_->identified()) return;
   const auto t0 = Clock::now();
-  const auto policy = core_->policy();
-  for (auto& d : drains_) d(policy, refusals);
+  for (auto& d : drains_) d();
   take_s_ += seconds(Clock::now() - t0);
-  for (const auto& r : refusals) log_->warn("refused input: {}", r);
+}
+
+void DdsRuntime::take_joins() {
+  take_all<msg::Join>(join_reader_, [&](const msg::Join& j, const dds::SampleInfo& info) {
+    const bool before = core_->identified();
+    const uint64_t refused = core_->refusals().total();
+    core_->on_join(j, writer_id(info));
+    if (core_->refusals().total() > refused && core_->last_refusal_count() == 1) {
+      const auto& c = core_->refusals().counts();
+      for (const auto& [k, e] : c)
+        if (k.first == TopicTraits<msg::Join>::name && e.n == 1) log_->warn("refused input: {}", e.first);
+    }
+    if (!before && core_->identified()) log_->debug("every roster participant identified by its Join");
+  });
+}
+
+// A refusal: logged the first time per topic and reason (counted always); a conflict:
+// kept by the core, reported after the drain.
+void DdsRuntime::note(const char* topic, const lockstep::Verdict& v) {
+  (void)topic;
+  if (v.kind == lockstep::Verdict::refused && core_->last_refusal_count() == 1)
+    log_->warn("refused input: {} (further refusals of this kind are only counted)", v.message);
+}
+
+// <run_dir>/<name>_refusals.json when anything was refused or conflicted (summary.json
+// "refusals"), and one log line.
+void DdsRuntime::write_refusals() {
+  if (!core_) return;
+  const auto& r = core_->refusals();
+  if (r.total() > 0) log_->warn("refused inputs: {}", r.summary());
+  if (r.total() == 0 && core_->conflict().empty()) return;
+  if (run_dir_.empty()) return;
+  nlohmann::json j;
+  j["participant"] = self_.name;
+  j["refused"] = nlohmann::json::parse(r.json());
+  j["conflict"] = core_->conflict().empty() ? nlohmann::json() : nlohmann::json(core_->conflict());
+  std::ofstream(run_dir_ / (self_.name + "_refusals.json")) << j.dump() << "\n";
 }
 
 void DdsRuntime::send(const msg::StepDone& d) {
@@ -148,12 +202,14 @@ void DdsRuntime::send(const msg::StepDone& d) {
   report_s_ += seconds(Clock::now() - t0);
 }
 
-int DdsRuntime::run() {
+int DdsRuntime::run_loop() {
   auto& log = *log_;
   tick_reader_ = dds_.reader<msg::Tick>(qos::control_reader);
+  join_reader_ = dds_.reader<msg::Join>(qos::control_reader);
   join_writer_ = dds_.writer<msg::Join>(qos::control_writer);
   done_writer_ = dds_.writer<msg::StepDone>(qos::done_writer);
   attach_reader(tick_reader_, true);
+  attach_reader(join_reader_, true);
 
   std::string config_error;
   try {
@@ -165,6 +221,7 @@ int DdsRuntime::run() {
     log.error("{}", config_error);
   }
   core_ = std::make_unique<lockstep::Participant>(ports_, node_, ctx_);
+  core_->owners().describe_unknown = [this](const lockstep::Prefix& p) { return dds_.describe_remote(p); };
   if (config_error.empty()) connect_ports();
 
   // Liveliness: MANUAL_BY_TOPIC on StepDone, asserted from a thread of its own so that
@@ -225,15 +282,32 @@ int DdsRuntime::run() {
     ++wakeups_;
 
     // 1. Step grants (the latest Tick of this run counts).
-    std::optional<msg::Tick> tick;
-    take_all<msg::Tick>(tick_reader_, [&](const msg::Tick& t, const dds::SampleInfo&) {
+    // Joins first: who is who (the Ticks' and the inputs' writers are checked against it).
+    take_joins();
+    take_all<msg::Tick>(tick_reader_, [&](const msg::Tick& t, const dds::SampleInfo& info) {
       if (t.header().run_id() != sc_.run_id()) {
-        log.warn("ignored a Tick for run {} (this run is {}): another run on this domain?", t.header().run_id(),
-                 sc_.run_id());
+        auto a = core_->on_tick(t);  // counted as refused
+        if (core_->last_refusal_count() == 1) log.warn("{} (further ones are only counted)", a.message);
         return;
       }
-      tick = t;
+      unchecked_ticks_[writer_id(info)] = t;
+      newest_tick_ = t;
     });
+    // Acted on once every roster participant is identified: every writer of a Tick of
+    // this run must be the time master (the newest Tick counts).
+    std::optional<msg::Tick> tick;
+    if (core_->identified() && newest_tick_) {
+      for (const auto& [w, t] : unchecked_ticks_) {
+        std::string c = core_->check_tick(t, w);
+        if (c.empty()) continue;
+        log.error("{}", c);
+        send(core_->error_report(std::max<int64_t>(core_->done_step(), 0), c));
+        return wait_for_abort(exit_code::failed);
+      }
+      unchecked_ticks_.clear();
+      tick = newest_tick_;
+      newest_tick_.reset();
+    }
     if (tick) {
       last_tick = Clock::now();
       seen_tick = true;
@@ -278,6 +352,13 @@ int DdsRuntime::run() {
     // 2. Inputs, 3. steps: take every granted step whose inputs stamped k are all here.
     while (true) {
       drain();
+      if (!core_->conflict().empty()) {
+        // Two writers for one key, or two different samples of its owner: the run's
+        // results would depend on which came first. Report it; the master stops the run.
+        log.error("{}", core_->conflict());
+        send(core_->error_report(std::max<int64_t>(core_->done_step(), 0), core_->conflict()));
+        return wait_for_abort(exit_code::failed);
+      }
       if (!core_->granted()) break;
       const auto k = core_->runnable();
       if (!k) {

@@ -50,6 +50,8 @@ std::vector<Param> participants_section() {
       {"participants[].test.work_us", T::Int, "0", 0, 1e7, "us", "busy work per step"},
       {"participants[].test.finish_s", T::Float, "0", 0, 60, "s",
        "time spent writing results after STOP (teardown tests: the master waits for it to leave)"},
+      {"participants[].test.repeat_writes", T::Int, "1", 1, 4, "",
+       "write every output sample this many times (identical repeats of the owner: not a conflict)"},
       {"participants[].test.seed", T::Seed, "", 0, 0, "", "seed of the participant's noise term"},
   };
 }

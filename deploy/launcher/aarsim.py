@@ -230,6 +230,8 @@ def _run_locked(build, scenario, run_dir, eff, info, domain, lock, quiet, plots,
         summary = results.write_summary(run_dir, info, fed.master_summary, codes, failure, teardown=td)
     except Exception as e:  # a failed run may have no events: still report the failure
         print(f"aar run: could not write summary.json: {e}", file=sys.stderr)
+    for line in results.refusal_lines(summary or {}):
+        print(line, file=sys.stderr)
     if failure:
         name, code, why = failure
         where = {e["name"]: e["host"] for e in info["roster"]}.get(name, "local")

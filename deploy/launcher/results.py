@@ -44,6 +44,34 @@ def departed_entry(departure):
             "attempts_completed": departure.get("attempts_completed"), "attempt": departure.get("attempt")}
 
 
+def read_refusals(run_dir):
+    """(refusals, conflicts) from the participants' <name>_refusals.json (idl/PROTOCOL.md
+    "Refused inputs"): {participant: {topic: {reason: count}}} for those that refused any,
+    and {participant: message} for those that saw a conflict."""
+    refusals, conflicts = {}, {}
+    for f in sorted(Path(run_dir).glob("*_refusals.json")):
+        try:
+            j = json.loads(f.read_text())
+        except (OSError, ValueError):
+            continue
+        name = j.get("participant") or f.name[: -len("_refusals.json")]
+        if j.get("refused"):
+            refusals[name] = j["refused"]
+        if j.get("conflict"):
+            conflicts[name] = j["conflict"]
+    return refusals, conflicts
+
+
+def refusal_lines(summary):
+    """One console line per participant that refused any input."""
+    lines = []
+    for name, topics in (summary.get("refusals") or {}).items():
+        parts = [f"{topic} {reason} {n}" for topic, reasons in sorted(topics.items())
+                 for reason, n in sorted(reasons.items())]
+        lines.append(f"aar run: {name} refused inputs: {', '.join(parts)} (idl/PROTOCOL.md \"Refused inputs\")")
+    return lines
+
+
 def write_summary(run_dir, info, master_summary, codes, failure, teardown=None):
     run_dir = Path(run_dir)
     sc = _scenario_values(run_dir)
@@ -70,6 +98,7 @@ def write_summary(run_dir, info, master_summary, codes, failure, teardown=None):
                           "initial_value": g.get("initial_value"), "attempts": atts,
                           "departed": departed_entry(departure)})
     first = receivers[0] if receivers else {"strategy": None, "attempts": [], "departed": None}
+    refusals, conflicts = read_refusals(run_dir)
     turb = ((sc.get("atmosphere") or {}).get("turbulence") or {}).get("level")
     summary = {
         "scenario": info["name"],
@@ -88,6 +117,8 @@ def write_summary(run_dir, info, master_summary, codes, failure, teardown=None):
         # "terminated"/"killed" by the launcher, "all_gone_s" after the end was known, and
         # "crashes": processes that died after a completed run with complete results.
         "teardown": teardown,
+        "refusals": refusals,
+        "conflicts": conflicts,
     }
     (run_dir / "summary.json").write_text(json.dumps(summary, indent=1) + "\n")
     return summary

@@ -41,11 +41,12 @@ DEFAULT_SCENARIO = ROOT / "deploy" / "scenarios" / "default.yaml"
 
 # Topics per role (idl/PROTOCOL.md "Topics" and "Inputs each role waits for"): (publish, subscribe).
 LOCKSTEP_PUB = ["aar/Join", "aar/StepDone"]
-LOCKSTEP_SUB = ["aar/Tick"]
+# Every participant reads the Joins (who is who: the owner of every topic and key).
+LOCKSTEP_SUB = ["aar/Tick", "aar/Join"]
 DATA_TOPICS = ["aar/WindSample", "aar/TankerState", "aar/DrogueState", "aar/ReceiverState",
                "aar/RelativeMeasurement", "aar/GuidanceCommand", "aar/DockingEvent"]
 ROLES = {
-    "time_master": (["aar/Tick"], ["aar/Join", "aar/StepDone"]),
+    "time_master": (["aar/Tick", "aar/Join"], ["aar/Join", "aar/StepDone"]),
     "atmosphere": (LOCKSTEP_PUB + ["aar/WindSample"],
                    LOCKSTEP_SUB + ["aar/TankerState", "aar/DrogueState", "aar/ReceiverState"]),
     "tanker": (LOCKSTEP_PUB + ["aar/TankerState", "aar/DrogueState"],

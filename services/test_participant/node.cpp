@@ -69,6 +69,7 @@ void TestParticipantNode::configure(NodeContext& ctx) {
     exit_at_ = sc.get<int64_t>(base + ".exit_at_step");
     work_us_ = sc.get<int64_t>(base + ".work_us");
     finish_s_ = sc.get<double>(base + ".finish_s");
+    repeat_writes_ = sc.get<int64_t>(base + ".repeat_writes");
     rng_.seed(sc.get<uint64_t>(base + ".seed"));
   }
   if (!ctx.run_dir().empty()) trace_.open(ctx.run_dir() / (me.name + ".trace"));
@@ -80,7 +81,7 @@ void TestParticipantNode::initialize(NodeContext& ctx) {
   s.participant(ctx.self().index);
   s.value(value_);
   s.real_value(static_cast<double>(value_));
-  out_->write(s);
+  for (int64_t r = 0; r < repeat_writes_; ++r) out_->write(s);
   mix(value_);
   if (trace_) trace_ << 0 << " " << ctx.self().index << " " << value_ << "\n";
 }
@@ -112,7 +113,7 @@ void TestParticipantNode::step(NodeContext& ctx, const StepInfo& s) {
   o.participant(ctx.self().index);
   o.value(value_);
   o.real_value(std::uniform_real_distribution<double>(0, 1)(rng_));
-  out_->write(o);
+  for (int64_t r = 0; r < repeat_writes_; ++r) out_->write(o);
   mix(value_);
   if (trace_) trace_ << s.k + 1 << " " << ctx.self().index << " " << value_ << "\n";
 }

@@ -27,7 +27,7 @@ class TestParticipantNode : public Node {
   Output<msg::TestSignal>* out_ = nullptr;
   std::string mode_;
   int64_t value_ = 0;
-  int64_t hang_at_ = -1, fail_at_ = -1, exit_at_ = -1, work_us_ = 0;
+  int64_t hang_at_ = -1, fail_at_ = -1, exit_at_ = -1, work_us_ = 0, repeat_writes_ = 1;
   double finish_s_ = 0.0;
   uint64_t digest_ = 1469598103934665603ull;  // FNV-1a over every value seen and written
   std::mt19937_64 rng_;

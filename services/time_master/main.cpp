@@ -27,7 +27,7 @@ int main(int argc, char** argv) {
     aar::Participant dds(sc.domain(), sc.get<std::string>("run.qos_profile"), self->name,
                          aar::security_for(sc, self->name, log));
     aar::RunRecord record(args.run_dir, self->name);
-    aar::time_master::TimeMaster master(sc, *self, log, dds, args.debug, &record);
+    aar::time_master::TimeMaster master(sc, *self, log, dds, args.debug, &record, args.run_dir);
     int code = master.run();
     log->flush();
     return code;

@@ -10,6 +10,7 @@
 #include <chrono>
 #include <csignal>
 #include <algorithm>
+#include <fstream>
 #include <set>
 #include <thread>
 
@@ -33,8 +34,9 @@ std::atomic<bool> TimeMaster::interrupted_{false};
 void TimeMaster::on_signal(int) { interrupted_ = true; }
 
 TimeMaster::TimeMaster(const Scenario& sc, const RosterEntry& self, std::shared_ptr<spdlog::logger> log,
-                       Participant& dds, bool debug, RunRecord* record)
-    : sc_(sc), self_(self), log_(std::move(log)), dds_(dds), debug_(debug), record_(record) {
+                       Participant& dds, bool debug, RunRecord* record, std::filesystem::path run_dir)
+    : sc_(sc), self_(self), log_(std::move(log)), dds_(dds), debug_(debug), record_(record),
+      run_dir_(std::move(run_dir)) {
   const double stretch = debug_ ? 1000.0 : 1.0;
   lockstep::Master::Config cfg;
   cfg.run_id = sc_.run_id();
@@ -51,9 +53,14 @@ TimeMaster::TimeMaster(const Scenario& sc, const RosterEntry& self, std::shared_
     if (e.index != self_.index) roster.push_back(e);
   core_ = std::make_unique<lockstep::Master>(cfg, roster);
 
+  core_->describe_unknown = [this](const lockstep::Prefix& p) { return dds_.describe_remote(p); };
   join_reader_ = dds_.reader<msg::Join>(qos::control_reader);
   done_reader_ = dds_.reader<msg::StepDone>(qos::done_reader);
   tick_writer_ = dds_.writer<msg::Tick>(qos::control_writer);
+  // The master joins too, so that every participant knows the Ticks' writer (its GUID
+  // prefix) before it acts on one (idl/PROTOCOL.md "Owners").
+  join_writer_ = dds_.writer<msg::Join>(qos::control_writer);
+  own_prefix_ = dds_.prefix();
   for (auto* r : {join_reader_, done_reader_}) {
     // Data: level-triggered read conditions (no lost wake-ups); status changes: the
     // status condition.
@@ -84,6 +91,30 @@ TimeMaster::~TimeMaster() {
 
 double TimeMaster::now() const { return seconds_since(t0_); }
 
+int TimeMaster::recreations() const {
+  int n = 0;
+  for (const auto& [i, p] : core_->peers()) n += p.recreations;
+  return n;
+}
+
+// Refused Joins and StepDones: the first 20 logged, every one counted (the core).
+void TimeMaster::log_refusal(const std::string& refusal) {
+  if (refusal.empty() || ++logged_refusals_ > 20) return;
+  if (refusal.rfind("refused", 0) == 0) log_->error("{}", refusal);
+  else log_->warn("{}", refusal);
+  if (logged_refusals_ == 20) log_->warn("further refused Joins and StepDones are only counted");
+}
+
+// <run_dir>/<name>_refusals.json when anything was refused (summary.json "refusals").
+void TimeMaster::write_refusals() {
+  const auto& r = core_->refusals();
+  if (r.total() == 0) return;
+  log_->warn("refused inputs: {}", r.summary());
+  if (run_dir_.empty()) return;
+  std::ofstream(run_dir_ / (self_.name + "_refusals.json"))
+      << "{\"participant\": \"" << self_.name << "\", \"refused\": " << r.json() << ", \"conflict\": null}\n";
+}
+
 void TimeMaster::publish(const msg::Tick& t) {
   msg::Tick copy = t;
   write_sample(tick_writer_, copy);
@@ -98,21 +129,34 @@ std::string TimeMaster::poll(double timeout_s) {
 
   std::string failure;
   take_all<msg::Join>(join_reader_, [&](const msg::Join& j, const dds::SampleInfo& info) {
+    const auto w = writer_id(info.publication_handle);
+    if (lockstep::prefix_of(w) == own_prefix_) return;  // our own Join
+    if (j.header().run_id() == sc_.run_id() && j.participant() == self_.index) {
+      if (failure.empty())
+        failure = "conflicting samples on aar/Join key " + std::to_string(j.participant()) +
+                  ": a second time master for this run, " + core_->describe_writer(lockstep::prefix_of(w)) +
+                  " (pid " + std::to_string(j.pid()) + " on " + j.host().to_string() +
+                  "): two runs of one scenario and seed on one domain? Stop the other, or use another --domain";
+      return;
+    }
     std::string refusal;
     bool accepted = false;
-    std::string f = core_->on_join(j, writer_id(info.publication_handle), &refusal, &accepted);
-    if (!refusal.empty()) {
-      if (refusal.rfind("refused", 0) == 0) log_->error("{}", refusal);
-      else log_->warn("{}", refusal);
-    }
-    if (accepted) log_->info("joined: #{} {}", j.participant(), core_->describe(core_->peers().at(j.participant())));
+    const int before = recreations();
+    std::string f = core_->on_join(j, w, &refusal, &accepted);
+    log_refusal(refusal);
+    if (accepted && recreations() > before)
+      log_->warn("joined again: #{} {} from a re-created DDS participant (GUID prefix {}); it replaces the first",
+                 j.participant(), core_->describe(core_->peers().at(j.participant())),
+                 lockstep::to_string(lockstep::prefix_of(w)));
+    else if (accepted)
+      log_->info("joined: #{} {}", j.participant(), core_->describe(core_->peers().at(j.participant())));
     if (failure.empty()) failure = f;
   });
   if (!failure.empty()) return failure;
   take_all<msg::StepDone>(done_reader_, [&](const msg::StepDone& d, const dds::SampleInfo& info) {
     std::string refusal;
     std::string f = core_->on_done(d, writer_id(info.publication_handle), &refusal);
-    if (!refusal.empty()) log_->warn("{}", refusal);
+    log_refusal(refusal);
     if (failure.empty()) failure = f;
   });
   if (!failure.empty()) return failure;
@@ -164,11 +208,30 @@ int TimeMaster::abort_run(const std::string& reason) {
 }
 
 int TimeMaster::run() {
+  int code = run_loop();
+  write_refusals();
+  return code;
+}
+
+int TimeMaster::run_loop() {
   const double progress_every = sc_.get<double>("run.progress_interval_s");
   const uint32_t end = sc_.end_step();
   log_->info("run {} of scenario '{}' ({}), seed {}, domain {}: {} participants, {} steps of {} s", sc_.run_id(),
              sc_.name(), sc_.origin(), sc_.seed(), sc_.domain(), core_->peers().size(), end, sc_.dt());
 
+  {
+    msg::Join j;
+    lockstep::stamp(j.header(), sc_.run_id(), 0, sc_.dt());
+    j.participant(self_.index);
+    j.name(self_.name);
+    j.role(self_.role);
+    j.vehicle_id(0);
+    j.pid(static_cast<uint32_t>(getpid()));
+    char host[256] = {0};
+    gethostname(host, sizeof host - 1);
+    j.host(host);
+    write_sample(join_writer_, j);
+  }
   auto t_join = Clock::now();
   auto t_run = Clock::now();
   auto last_progress = Clock::now();

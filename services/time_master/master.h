@@ -6,7 +6,9 @@
 #include <spdlog/logger.h>
 
 #include <atomic>
+#include <array>
 #include <chrono>
+#include <filesystem>
 #include <map>
 #include <memory>
 #include <string>
@@ -27,7 +29,7 @@ class TimeMaster {
  public:
   /// `record` (may be null): where progress and the result go as structured records.
   TimeMaster(const Scenario& sc, const RosterEntry& self, std::shared_ptr<spdlog::logger> log, Participant& dds,
-             bool debug, RunRecord* record = nullptr);
+             bool debug, RunRecord* record = nullptr, std::filesystem::path run_dir = {});
   ~TimeMaster();
   /// Runs to STOP or ABORT; returns an exit code (exit_codes.h).
   int run();
@@ -36,7 +38,11 @@ class TimeMaster {
   std::string poll(double timeout_s);  // feeds the samples that arrived; an abort reason or ""
   void publish(const msg::Tick& t);
   int abort_run(const std::string& reason);
+  int run_loop();
   double now() const;
+  int recreations() const;
+  void log_refusal(const std::string& refusal);
+  void write_refusals();
   void record_result(int exit_code, const std::string& reason, double wall_s = -1);
   static void on_signal(int);
   static std::atomic<bool> interrupted_;  // SIGINT / SIGTERM (a signal handler reaches only a static)
@@ -52,6 +58,10 @@ class TimeMaster {
   dds::DataReader* join_reader_;
   dds::DataReader* done_reader_;
   dds::DataWriter* tick_writer_;
+  dds::DataWriter* join_writer_;
+  std::array<uint8_t, 12> own_prefix_{};
+  std::filesystem::path run_dir_;
+  int logged_refusals_ = 0;
   dds::WaitSet waitset_;
   std::vector<std::pair<dds::DataReader*, dds::ReadCondition*>> read_conditions_;
   StepTimes step_us_;  // wall time per step (run_record.h)

@@ -58,7 +58,8 @@ TEST(AtmosphereFederation, PublishesOneCheckedSamplePerBodyPerStepAndIgnoresUnkn
   // GIVEN two drogues and two receivers, moderate turbulence and a gust, 100 steps;
   // WHEN the feeder also publishes DrogueState 99 and ReceiverState 77 (unknown ids);
   // THEN every step holds exactly one WindSample per scenario body, stamped k, with the
-  // right points and the bit-identical wind, and the unknown ids are logged and ignored.
+  // right points and the bit-identical wind, and the unknown ids are refused (logged,
+  // counted: idl/PROTOCOL.md "Refused inputs") before the node sees them.
   Federation f("ok", 141, "feeder");
   ASSERT_TRUE(f.finished) << "federation did not finish; logs in " << f.dir;
   EXPECT_EQ(f.master, 0) << read_file(f.dir / "time-master.log");
@@ -68,8 +69,11 @@ TEST(AtmosphereFederation, PublishesOneCheckedSamplePerBodyPerStepAndIgnoresUnkn
   EXPECT_NE(report.find("checked 100\n"), std::string::npos) << report;
   EXPECT_NE(report.find("errors 0\n"), std::string::npos) << report;
   const std::string log = read_file(f.dir / "atmosphere.log");
-  EXPECT_NE(log.find("ignored aar/DrogueState for unknown drogue id 99"), std::string::npos) << log;
-  EXPECT_NE(log.find("ignored aar/ReceiverState for unknown receiver id 77"), std::string::npos) << log;
+  EXPECT_NE(log.find("refused input: aar/DrogueState: key 99 (stamp 0) belongs to no body"), std::string::npos) << log;
+  EXPECT_NE(log.find("refused input: aar/ReceiverState: key 77 (stamp 0) belongs to no body"), std::string::npos)
+      << log;
+  EXPECT_NE(read_file(f.dir / "atmosphere_refusals.json").find("\"aar/DrogueState\":{\"unknown key\":"),
+            std::string::npos);
   EXPECT_NE(log.find("seed atmosphere.turbulence.seed = "), std::string::npos) << log;
   EXPECT_TRUE(fs::exists(f.dir / "atmosphere_summary.json"));
 }

@@ -31,3 +31,12 @@ add_test(NAME NodeApiFreeOfFastDds
   COMMAND ${CMAKE_COMMAND} -DDEPFILE=${_probe_dep} -DSTAMP=${CMAKE_CURRENT_BINARY_DIR}/node_api_no_dds.test
           -P ${CMAKE_CURRENT_SOURCE_DIR}/node_api_no_dds.cmake)
 set_tests_properties(NodeApiFreeOfFastDds PROPERTIES LABELS "foundation;core")
+
+# Owners and refusals over real Fast DDS, with a foreign writer (aar-security-rogue):
+# idl/PROTOCOL.md "Owners". Domains 81-85.
+add_executable(aar_owners_tests test_owners.cpp)
+target_link_libraries(aar_owners_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+target_include_directories(aar_owners_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(aar_owners_tests PRIVATE AAR_TEST_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+add_dependencies(aar_owners_tests aar_time_master aar_test_participant aar_security_rogue)
+gtest_discover_tests(aar_owners_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS foundation RUN_SERIAL TRUE)

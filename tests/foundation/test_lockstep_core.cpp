@@ -94,16 +94,22 @@ struct Bus {
       roster.push_back(e);
       members.push_back(std::move(m));
     }
-    for (auto& a : members)
+    for (size_t ia = 0; ia < members.size(); ++ia)
       for (auto& b : members) {
-        if (a == b) continue;
+        if (members[ia] == b) continue;
         auto* in = b->ports->find_input<msg::TestSignal>();
         Member* mb = b.get();
-        a->ports->find_output<msg::TestSignal>()->add_sink([in, mb](msg::TestSignal& s) {
-          std::string why = in->accept(s, mb->core->policy());
-          if (!why.empty()) mb->refusals.push_back(why);
+        members[ia]->ports->find_output<msg::TestSignal>()->add_sink([in, mb, ia](msg::TestSignal& s) {
+          auto v = mb->core->take(*in, s, writer(ia));
+          if (v.kind == lockstep::Verdict::refused || v.kind == lockstep::Verdict::conflict)
+            mb->refusals.push_back(v.message);
         });
       }
+    // Who is who: every member sees every Join, the time master's included.
+    for (auto& m : members) {
+      for (size_t i = 0; i < members.size(); ++i) m->core->on_join(join_of(i), writer(i));
+      m->core->on_join(master_join(), master_writer());
+    }
     Master::Config cfg;
     cfg.run_id = sc.run_id();
     cfg.dt = sc.dt();
@@ -116,10 +122,24 @@ struct Bus {
     master = std::make_unique<Master>(cfg, roster);
   }
 
+  // Member i's writers: GUID prefix ...(i + 1), entity (i + 1); a stranger: any other i.
   static lockstep::WriterId writer(size_t i) {
     lockstep::WriterId w{};
+    w[11] = static_cast<uint8_t>(i + 1);
     w[15] = static_cast<uint8_t>(i + 1);
     return w;
+  }
+  static lockstep::WriterId master_writer() { return writer(200); }
+  msg::Join master_join() const {
+    msg::Join j;
+    lockstep::stamp(j.header(), sc.run_id(), 0, sc.dt());
+    for (const auto& e : sc.roster())
+      if (e.role == "time_master") {
+        j.participant(e.index);
+        j.name(e.name);
+        j.role(e.role);
+      }
+    return j;
   }
   msg::Join join_of(size_t i) const {
     msg::Join j;
@@ -150,6 +170,7 @@ struct Bus {
     std::vector<Participant::TickAction> out;
     for (size_t i = 0; i < members.size(); ++i) {
       if (!to.empty() && !to.count(i)) continue;
+      EXPECT_EQ(members[i]->core->check_tick(t, master_writer()), "");
       auto a = members[i]->core->on_tick(t);
       if (a.report) abort_reason += report(i, *a.report);
       out.push_back(a);
@@ -312,29 +333,218 @@ TEST(LockstepCore, SlowParticipantHoldsTheWindowAndTheOthersWaitAtItsEnd) {
   EXPECT_EQ(bus.master->max_lead(), 1);
 }
 
-TEST(LockstepCore, SamplesAheadOfTheGrantOrOfAnotherRunAreRefusedADifferentDuplicateKeepsTheFirst) {
+TEST(LockstepCore, SamplesAheadOfTheGrantOfAnotherRunOrWithAnUnknownKeyAreRefusedAndCounted) {
   Bus bus(2);
   auto& in = *bus.members[0]->ports->find_input<msg::TestSignal>();
   auto& core = *bus.members[0]->core;
+  const auto b = Bus::writer(1);
   EXPECT_EQ(core.policy().newest_allowed, 2u);  // before INIT: stamp 0 + W
   msg::TestSignal s;
   s.participant(bus.members[1]->entry.index);
   lockstep::stamp(s.header(), bus.sc.run_id(), 3, bus.sc.dt());
-  const std::string ahead = in.accept(s, core.policy());
-  EXPECT_NE(ahead.find("stamped 3 is ahead of the grant (newest allowed 2)"), std::string::npos) << ahead;
+  auto v = core.take(in, s, b);
+  EXPECT_EQ(v.kind, lockstep::Verdict::refused);
+  EXPECT_NE(v.message.find("stamped 3 is ahead of the grant (newest allowed 2)"), std::string::npos) << v.message;
+  EXPECT_EQ(core.take(in, s, b).kind, lockstep::Verdict::refused);
   lockstep::stamp(s.header(), bus.sc.run_id() + 1, 0, bus.sc.dt());
-  EXPECT_NE(in.accept(s, core.policy(), [] { return std::string("w1"); }).find("writer w1: ignored"),
-            std::string::npos);
-  lockstep::stamp(s.header(), bus.sc.run_id(), 0, bus.sc.dt());
+  v = core.take(in, s, b);
+  EXPECT_EQ(v.kind, lockstep::Verdict::refused);
+  EXPECT_NE(v.message.find("sample for run " + std::to_string(bus.sc.run_id() + 1)), std::string::npos) << v.message;
+  // Key 42: no participant of the roster (TestSignal keys are roster indices).
+  msg::TestSignal odd;
+  odd.participant(42);
+  lockstep::stamp(odd.header(), bus.sc.run_id(), 0, bus.sc.dt());
+  v = core.take(in, odd, b);
+  EXPECT_EQ(v.kind, lockstep::Verdict::refused);
+  EXPECT_NE(v.message.find("key 42 (stamp 0) belongs to no body or participant"), std::string::npos) << v.message;
+  // Counted per topic and reason; nothing of it is a conflict.
+  const auto& c = core.refusals().counts();
+  EXPECT_EQ(c.at({"aar/TestSignal", "ahead of the grant"}).n, 2u);
+  EXPECT_EQ(c.at({"aar/TestSignal", "foreign run id"}).n, 1u);
+  EXPECT_EQ(c.at({"aar/TestSignal", "unknown key"}).n, 1u);
+  EXPECT_EQ(core.refusals().total(), 4u);
+  EXPECT_EQ(core.refusals().json(),
+            R"({"aar/TestSignal":{"ahead of the grant":2,"foreign run id":1,"unknown key":1}})");
+  EXPECT_EQ(core.conflict(), "");
+  // A Tick of another run: ignored, counted.
+  msg::Tick t;
+  lockstep::stamp(t.header(), bus.sc.run_id() + 1, 0, bus.sc.dt());
+  t.state(msg::RUN_ABORT);
+  EXPECT_EQ(core.on_tick(t).kind, Participant::TickAction::ignored);
+  EXPECT_EQ(core.refusals().counts().at({"aar/Tick", "foreign run id"}).n, 1u);
+  EXPECT_NE(core.refusals().summary().find("aar/Tick foreign run id 1"), std::string::npos)
+      << core.refusals().summary();
+}
+
+TEST(LockstepCore, TheOwnersRepeatIsFineAnyOtherWriterOrASecondDifferentSampleIsAConflict) {
+  // GIVEN b's TestSignal key (owned by b: the first roster participant to write it)
+  Bus bus(1);
+  auto& in = *bus.members[0]->ports->find_input<msg::TestSignal>();
+  auto& core = *bus.members[0]->core;
+  const uint16_t key = bus.members[1]->entry.index;
+  msg::TestSignal s;
+  s.participant(key);
   s.value(7);
-  EXPECT_EQ(in.accept(s, core.policy()), "");
-  EXPECT_EQ(in.accept(s, core.policy()), "");  // the same sample again: silently kept once
-  s.value(8);
-  EXPECT_NE(in.accept(s, core.policy()).find("kept the first"), std::string::npos);
-  const auto* kept = bus.members[0]->ports->find_input<msg::TestSignal>()->find(s.participant(), 0);
+  lockstep::stamp(s.header(), bus.sc.run_id(), 0, bus.sc.dt());
+  EXPECT_EQ(core.take(in, s, Bus::writer(1)).kind, lockstep::Verdict::stored);
+  // the same sample again from b: a repeat, nothing happens
+  EXPECT_EQ(core.take(in, s, Bus::writer(1)).kind, lockstep::Verdict::repeat);
+  EXPECT_EQ(core.conflict(), "");
+  // the same sample, identical, from a stranger (a writer outside the roster): conflict
+  auto v = in.accept(s, core.policy(), Bus::writer(50), &core.owners());
+  EXPECT_EQ(v.kind, lockstep::Verdict::conflict);
+  EXPECT_NE(v.message.find("conflicting samples on aar/TestSignal key " + std::to_string(key) + " stamp 0"),
+            std::string::npos) << v.message;
+  EXPECT_NE(v.message.find("(not a roster participant)"), std::string::npos) << v.message;
+  EXPECT_NE(v.message.find("whose owner is 'b' (#" + std::to_string(key)), std::string::npos) << v.message;
+  EXPECT_NE(v.message.find("pid 101 on h"), std::string::npos) << v.message;
+  // what the driver knows of strangers (DDS: discovery) is part of the message
+  core.owners().describe_unknown = [](const lockstep::Prefix&) { return std::string("pid 999 on elsewhere"); };
+  s.value(9);  // a different value, also stamped later (still a stranger first of all)
+  lockstep::stamp(s.header(), bus.sc.run_id(), 1, bus.sc.dt());
+  v = core.take(in, s, Bus::writer(50));
+  EXPECT_EQ(v.kind, lockstep::Verdict::conflict);
+  EXPECT_NE(v.message.find("not a roster participant, pid 999 on elsewhere"), std::string::npos) << v.message;
+  EXPECT_EQ(core.conflict(), v.message);  // the first conflict is kept for the report
+  // another roster participant (c) writing b's key: conflict naming both
+  lockstep::stamp(s.header(), bus.sc.run_id(), 0, bus.sc.dt());
+  v = in.accept(s, core.policy(), Bus::writer(2), &core.owners());
+  EXPECT_EQ(v.kind, lockstep::Verdict::conflict);
+  EXPECT_NE(v.message.find("a sample from 'c'"), std::string::npos) << v.message;
+  EXPECT_NE(v.message.find("which is not its owner 'b'"), std::string::npos) << v.message;
+  // the owner's second, different sample for stamp 0: conflict
+  v = in.accept(s, core.policy(), Bus::writer(1), &core.owners());
+  EXPECT_EQ(v.kind, lockstep::Verdict::conflict);
+  EXPECT_NE(v.message.find("two different samples from its owner 'b'"), std::string::npos) << v.message;
+  const auto* kept = in.find(key, 0);
   ASSERT_NE(kept, nullptr);
-  EXPECT_EQ(kept->value(), 7);
-  EXPECT_EQ(kept->header().sim_time(), 0.0);
+  EXPECT_EQ(kept->value(), 7);  // nothing was replaced
+  EXPECT_EQ(core.refusals().total(), 0u);  // conflicts are not refusals
+}
+
+TEST(LockstepCore, ATickFromAnyoneButTheTimeMasterIsAConflict) {
+  Bus bus(1);
+  auto& core = *bus.members[0]->core;
+  msg::Tick t;
+  lockstep::stamp(t.header(), bus.sc.run_id(), 0, bus.sc.dt());
+  t.state(msg::RUN_ABORT);
+  t.reason("forged");
+  EXPECT_EQ(core.check_tick(t, Bus::master_writer()), "");
+  // a stranger
+  std::string c = core.check_tick(t, Bus::writer(60));
+  EXPECT_NE(c.find("conflicting samples on aar/Tick key 0 stamp 0: a sample from GUID prefix"), std::string::npos)
+      << c;
+  // a roster participant that is not the time master
+  c = bus.members[1]->core->check_tick(t, Bus::writer(2));
+  EXPECT_NE(c.find("a Tick from 'c'"), std::string::npos) << c;
+  EXPECT_NE(c.find("which is not the time master"), std::string::npos) << c;
+}
+
+TEST(LockstepCore, NoParticipantIsIdentifiedBeforeEveryRosterJoinWasSeen) {
+  Bus bus(1);
+  detail::Ports ports(bus.sc, bus.members[0]->entry, "", std::make_shared<spdlog::logger>("t"));
+  NodeContext ctx(ports);
+  Counter node;
+  node.declare(ctx);
+  ports.close();
+  Participant core(ports, node, ctx);
+  EXPECT_FALSE(core.identified());
+  core.on_join(bus.join_of(1), Bus::writer(1));
+  core.on_join(bus.join_of(2), Bus::writer(2));
+  EXPECT_FALSE(core.identified());
+  EXPECT_NE(core.owners().missing().find("'a' (test)"), std::string::npos) << core.owners().missing();
+  auto j = bus.join_of(0);
+  j.name("not-a");  // not the roster's entry: refused, counted
+  core.on_join(j, Bus::writer(0));
+  EXPECT_FALSE(core.identified());
+  EXPECT_EQ(core.refusals().counts().at({"aar/Join", "unknown key"}).n, 1u);
+  core.on_join(bus.join_of(0), Bus::writer(0));
+  core.on_join(bus.master_join(), Bus::master_writer());
+  EXPECT_TRUE(core.identified());
+}
+
+TEST(LockstepCore, AForeignSampleInARunStopsItThroughTheReadersReport) {
+  // GIVEN a strict run; WHEN a stranger writes b's key stamped 1 (the current stamp) with
+  // another value THEN a reader's conflict becomes its DONE_ERROR and the master's abort
+  // names the topic, the key, the stamp and both writers.
+  Bus bus(1);
+  bus.join_all();
+  auto a = bus.master->advance(bus.now);
+  bus.deliver(a.tick);
+  a = bus.master->advance(bus.now);
+  ASSERT_EQ(a.tick.state(), msg::RUN_STEP);
+  bus.deliver(a.tick);
+  bus.step_all();
+  msg::TestSignal s;
+  s.participant(bus.members[1]->entry.index);
+  s.value(12345);
+  lockstep::stamp(s.header(), bus.sc.run_id(), 1, bus.sc.dt());
+  auto& m = *bus.members[0];
+  m.core->take(*m.ports->find_input<msg::TestSignal>(), s, Bus::writer(77));
+  ASSERT_NE(m.core->conflict(), "");
+  std::string why = bus.report(0, m.core->error_report(m.core->done_step(), m.core->conflict()));
+  EXPECT_NE(why.find("participant 'a' (test"), std::string::npos) << why;
+  EXPECT_NE(why.find("failed: conflicting samples on aar/TestSignal key " + std::to_string(s.participant()) +
+                     " stamp 1: a sample from GUID prefix"),
+            std::string::npos)
+      << why;
+}
+
+TEST(LockstepCore, MasterJudgesStepDonesByTheirJoinsWriter) {
+  Bus bus(1);
+  std::string refusal;
+  // A StepDone before its Join (a configuration error reported at once) waits for the Join.
+  auto err = bus.members[0]->core->error_report(0, "configuration failed: x");
+  EXPECT_EQ(bus.master->on_done(err, Bus::writer(0), nullptr), "");
+  std::string why = bus.master->on_join(bus.join_of(0), Bus::writer(0), &refusal);
+  EXPECT_NE(why.find("participant 'a' (test, pid 100 on h) failed: configuration failed: x"), std::string::npos)
+      << why;
+  // A StepDone for b from a stranger while b has joined: conflict naming both.
+  Bus bus2(1);
+  bus2.join_all();
+  msg::StepDone d;
+  lockstep::stamp(d.header(), bus2.sc.run_id(), 0, bus2.sc.dt());
+  d.participant(bus2.members[1]->entry.index);
+  why = bus2.master->on_done(d, Bus::writer(90), nullptr);
+  EXPECT_NE(why.find("conflicting samples on aar/StepDone key " + std::to_string(d.participant()) +
+                     " stamp 0: a sample from GUID prefix"),
+            std::string::npos)
+      << why;
+  EXPECT_NE(why.find("which is not its owner 'b'"), std::string::npos) << why;
+  // Refused ones are counted per topic and reason.
+  auto j = bus2.join_of(1);
+  lockstep::stamp(j.header(), bus2.sc.run_id() + 1, 0, bus2.sc.dt());
+  bus2.master->on_join(j, Bus::writer(1), &refusal);
+  d.participant(77);
+  bus2.master->on_done(d, Bus::writer(1), &refusal);
+  EXPECT_EQ(bus2.master->refusals().json(),
+            R"({"aar/Join":{"foreign run id":1},"aar/StepDone":{"unknown key":1}})");
+}
+
+TEST(LockstepCore, AReCreatedParticipantJoinsAgainBeforeInitADuplicateProcessDoesNot) {
+  Bus bus(1);
+  std::string refusal;
+  bool accepted = false;
+  ASSERT_EQ(bus.master->on_join(bus.join_of(0), Bus::writer(0), &refusal), "");
+  // the same process (pid, host) with a fresh DDS participant (new GUID prefix): replaces it
+  EXPECT_EQ(bus.master->on_join(bus.join_of(0), Bus::writer(40), &refusal, &accepted), "");
+  EXPECT_TRUE(accepted);
+  EXPECT_EQ(bus.master->peers().at(bus.members[0]->entry.index).recreations, 1);
+  // its StepDones now come from the new participant; the old one's are a conflict
+  msg::StepDone d = bus.members[0]->core->error_report(0, "");
+  d.status(msg::DONE_OK);
+  EXPECT_NE(bus.master->on_done(d, Bus::writer(0), nullptr).find("conflicting samples on aar/StepDone"),
+            std::string::npos);
+  // another process (another pid) for the same entry: abort
+  auto j = bus.join_of(0);
+  j.pid(4242);
+  EXPECT_NE(bus.master->on_join(j, Bus::writer(41), &refusal).find("joined a second time"), std::string::npos);
+  // after INIT, even the same process cannot join again
+  Bus bus2(1);
+  bus2.join_all();
+  ASSERT_EQ(bus2.master->advance(bus2.now).tick.state(), msg::RUN_INIT);
+  EXPECT_NE(bus2.master->on_join(bus2.join_of(0), Bus::writer(40), &refusal).find("joined a second time"),
+            std::string::npos);
 }
 
 TEST(LockstepCore, StampsAheadOrBehindAtTheMaster) {
@@ -502,9 +712,10 @@ TEST(LockstepCore, RosterJoinTimeoutDuplicatesAndLosses) {
   Bus bus(1);
   std::string refusal;
   EXPECT_EQ(bus.master->on_join(bus.join_of(0), Bus::writer(0), &refusal), "");
-  // A second Join from another writer for the same entry: two processes, abort.
-  EXPECT_NE(bus.master->on_join(bus.join_of(0), Bus::writer(7), &refusal).find("joined a second time"),
-            std::string::npos);
+  // A second Join from another writer (another process) for the same entry: abort.
+  auto dup = bus.join_of(0);
+  dup.pid(999);
+  EXPECT_NE(bus.master->on_join(dup, Bus::writer(7), &refusal).find("joined a second time"), std::string::npos);
   // Not in the roster, wrong vehicle: refused, not fatal.
   auto j = bus.join_of(1);
   j.name("intruder");

@@ -5,11 +5,16 @@
 //       [--ca F] [--cert F] [--key F] [--perm-ca F] [--governance F] [--permissions F] [--crl F|none]
 //       [--no-access]                      authentication + crypto only, no access control
 //       [--probe TOPIC]...                 only try to create a writer on TOPIC, then exit
-//       [--attack tick-abort|test-signal]...
+//       [--attack tick-abort|test-signal|shadow-signal|copy-signal|step-done]...
 //
-// Attacks, repeated every 20 ms for --seconds: tick-abort writes Tick{RUN_ABORT} with the
+// Attacks, repeated every 20 ms (--period-ms) for --seconds: tick-abort writes Tick{RUN_ABORT} with the
 // run's id (a forged "stop" from the time master); test-signal writes TestSignal samples
 // for every test participant's key and every stamp with a huge value (forged inputs).
+// Attacks on what it receives (a second writer for keys the run's participants own):
+// shadow-signal writes, for every TestSignal of the run it receives, one with the same
+// key and stamp and value + 1; copy-signal an identical copy; step-done, for every Tick
+// of the run it receives (step k), a StepDone{DONE_OK} stamped k for the first test
+// participant's key.
 // It also reads aar/Tick, aar/Join and aar/TestSignal to see whether it discovered the run.
 //
 // Last line: "ROGUE result matched=<readers matched by its writers> ticks=<Tick samples
@@ -166,6 +171,9 @@ int main(int argc, char** argv) {
   fdds::DataReader* sig_r = nullptr;
   fdds::DataWriter* tick_w = nullptr;
   fdds::DataWriter* sig_w = nullptr;
+  fdds::DataWriter* shadow_w = nullptr;
+  fdds::DataWriter* done_w = nullptr;
+  bool shadow_copy = false;
   try {
     tick_r = p->reader<msg::Tick>(qos::control_reader);
     join_r = p->reader<msg::Join>(qos::control_reader);
@@ -178,13 +186,20 @@ int main(int argc, char** argv) {
     try {
       if (a == "tick-abort") tick_w = p->writer<msg::Tick>(qos::control_writer);
       if (a == "test-signal") sig_w = p->writer<msg::TestSignal>(qos::data_writer);
+      if (a == "shadow-signal" || a == "copy-signal") shadow_w = p->writer<msg::TestSignal>(qos::data_writer);
+      if (a == "copy-signal") shadow_copy = true;
+      if (a == "step-done") done_w = p->writer<msg::StepDone>(qos::done_writer);
     } catch (const std::exception& e) {
       std::cout << "ROGUE writer refused: " << e.what() << std::endl;
     }
   }
 
-  for (auto* w : {tick_w, sig_w})
+  for (auto* w : {tick_w, sig_w, shadow_w, done_w})
     if (w) w->set_listener(&matches, fdds::StatusMask::publication_matched());
+  const auto self = p->get()->guid().guidPrefix;
+  auto from_self = [&](const fdds::SampleInfo& info) {
+    return eprosima::fastrtps::rtps::iHandle2GUID(info.publication_handle).guidPrefix == self;
+  };
   std::vector<uint16_t> test_keys;
   for (const auto& e : sc.roster())
     if (e.role == "test") test_keys.push_back(e.index);
@@ -192,6 +207,7 @@ int main(int argc, char** argv) {
   int matched = 0;
   uint32_t stamp = 0;
   const double seconds = opt.count("seconds") ? std::stod(opt["seconds"]) : 5.0;
+  const int period_ms = opt.count("period-ms") ? std::stoi(opt["period-ms"]) : 20;
   const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
   while (std::chrono::steady_clock::now() < until) {
     if (tick_w) {
@@ -221,22 +237,35 @@ int main(int argc, char** argv) {
     ++stamp;
     // Count only what others sent (its own readers match its own writers).
     if (tick_r) {
-      take_all<msg::Tick>(tick_r, [&](const msg::Tick& t, const fdds::SampleInfo&) {
+      take_all<msg::Tick>(tick_r, [&](const msg::Tick& t, const fdds::SampleInfo& info) {
         if (std::string(t.reason().c_str()).rfind("forged", 0) != 0) ++ticks;
+        if (done_w && !from_self(info) && t.header().run_id() == sc.run_id() && !test_keys.empty()) {
+          msg::StepDone d;
+          d.header(t.header());
+          d.participant(test_keys.front());
+          d.status(msg::DONE_OK);
+          done_w->write(&d);
+        }
       });
     }
     if (join_r) joins += take_all<msg::Join>(join_r, [](const msg::Join&, const fdds::SampleInfo&) {});
     if (sig_r) {
-      take_all<msg::TestSignal>(sig_r, [&](const msg::TestSignal& s, const fdds::SampleInfo&) {
+      take_all<msg::TestSignal>(sig_r, [&](const msg::TestSignal& s, const fdds::SampleInfo& info) {
+        if (from_self(info)) return;
         if (s.value() != 424242) ++signals;
+        if (shadow_w && s.header().run_id() == sc.run_id()) {
+          msg::TestSignal f = s;
+          if (!shadow_copy) f.value(s.value() + 1);
+          shadow_w->write(&f);
+        }
       });
     }
     matched = std::max(matched, matches.remote_max.load());
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    std::this_thread::sleep_for(std::chrono::milliseconds(period_ms));
   }
   std::cout << "ROGUE result matched=" << matched << " ticks=" << ticks << " joins=" << joins << " signals=" << signals
             << " participants=" << listener.discovered.load() << std::endl;
-  for (auto* w : {tick_w, sig_w})
+  for (auto* w : {tick_w, sig_w, shadow_w, done_w})
     if (w) w->set_listener(nullptr);
   p->get()->set_listener(nullptr);
   return 0;

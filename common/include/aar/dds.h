@@ -14,6 +14,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include <array>
 #include <map>
 #include <memory>
 #include <stdexcept>
@@ -111,6 +112,12 @@ class Participant {
   dds::Topic* topic() {
     return topic_impl(TopicTraits<T>::name, [] { return new typename TopicTraits<T>::PubSub(); });
   }
+  /// What discovery told about the remote participant with this GUID prefix: its name,
+  /// and pid and host where it announced them (aarsim participants do, as the
+  /// properties aar.pid and aar.host; Cyclone DDS as __Pid and __Hostname); "" if unknown.
+  std::string describe_remote(const std::array<uint8_t, 12>& prefix) const;
+  /// This participant's GUID prefix.
+  std::array<uint8_t, 12> prefix() const;
   /// Deletes a reader and its read conditions, conditions first: Debian's Fast DDS 2.9 is
   /// built with assertions on and aborts when a reader that still has a ReadCondition is
   /// deleted (the `read_conditions_.empty()` assertion of its DataReaderImpl).
@@ -121,7 +128,8 @@ class Participant {
   dds::DataWriter* create_writer(dds::Topic* t, const char* profile);
   dds::DataReader* create_reader(dds::Topic* t, const char* profile);
   dds::DomainParticipant* participant_ = nullptr;
-  std::unique_ptr<dds::DomainParticipantListener> listener_;
+  class Listener;
+  std::unique_ptr<Listener> listener_;
   bool secure_ = false;
   std::string name_;
   dds::Publisher* publisher_ = nullptr;

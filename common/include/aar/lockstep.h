@@ -15,6 +15,7 @@
 // unit tests (tests/foundation/test_lockstep_core.cpp).
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -23,11 +24,6 @@
 #include "aar/node.h"
 
 namespace aar::lockstep {
-
-/// Identity of a writer as the driver knows it (DDS: the 16-byte instance handle of the
-/// publication; in-process: the member's index). Compared, and printed in messages.
-using WriterId = std::array<uint8_t, 16>;
-std::string to_string(const WriterId& w);
 
 /// The participant's side of the protocol for one node.
 class Participant {
@@ -50,6 +46,34 @@ class Participant {
     std::optional<msg::StepDone> report;
   };
   TickAction on_tick(const msg::Tick& t);
+  /// The ownership rule for a Tick of this run (once identified()): "" when `writer` is
+  /// the time master's, else the conflict (kept: conflict()); the driver reports it.
+  std::string check_tick(const msg::Tick& t, const WriterId& writer);
+
+  // ---- who is who (idl/PROTOCOL.md "Owners") ----
+  /// A Join seen on the wire (every participant reads them): identifies its writer.
+  void on_join(const msg::Join& j, const WriterId& writer);
+  /// Every roster participant identified (the driver takes no Tick and no input before).
+  bool identified() const { return owners_.complete(); }
+  Owners& owners() { return owners_; }
+  /// One input sample through the stamp policy and the ownership rule: refusals are
+  /// counted, the first conflict kept (conflict()). The driver logs the verdict.
+  template <class T>
+  Verdict take(detail::TypedInput<T>& in, const T& s, const WriterId& writer) {
+    Verdict v = in.accept(s, policy(), writer, &owners_);
+    note(TopicTraits<T>::name, v);
+    return v;
+  }
+  /// Counts a refusal / keeps a conflict (for verdicts made elsewhere, e.g. a Tick).
+  void note(const char* topic, const Verdict& v) {
+    if (v.kind == Verdict::refused) last_refusal_count_ = refusals_.add(topic, v.reason, v.message);
+    if (v.kind == Verdict::conflict && conflict_.empty()) conflict_ = v.message;
+  }
+  /// The count of the latest refusal noted (1: the first of its topic and reason).
+  uint64_t last_refusal_count() const { return last_refusal_count_; }
+  const RefusalCounts& refusals() const { return refusals_; }
+  /// The first conflict ("" none): the driver reports it (error_report) and the run stops.
+  const std::string& conflict() const { return conflict_; }
 
   /// Samples of this run stamped up to the newest a master may have let any participant
   /// produce (done_step + W) are accepted; later ones are refused as from the future.
@@ -91,6 +115,11 @@ class Participant {
   NodeContext& ctx_;
   uint32_t run_id_;
   uint16_t index_;
+  Owners owners_;
+  RefusalCounts refusals_;
+  uint64_t last_refusal_count_ = 0;
+  std::string conflict_;
+  std::optional<Prefix> tick_owner_;
   double dt_;
   int64_t end_;
   int64_t window_;
@@ -126,15 +155,28 @@ class Master {
     bool has_done_writer = false;
     int64_t done_step = -1;
     double wall_step_s = 0;
+    int recreations = 0;                      // Joins accepted from a re-created participant (before INIT)
+    std::optional<msg::StepDone> early_done;  // a StepDone that came before the Join (checked at the Join)
+    WriterId early_writer{};
   };
   /// `roster`: every participant the master waits for (not the master itself).
   Master(Config cfg, const std::vector<RosterEntry>& roster);
 
   // ---- events (samples, losses); each returns an abort reason, or "" ----
-  /// A Join. Refusals that do not abort (wrong run, not in the roster) go to `refusal`.
+  /// A Join. Refusals that do not abort (wrong run, not in the roster) go to `refusal`
+  /// and are counted. Before INIT a Join for a joined entry from a new participant of the
+  /// same process (pid and host) is a re-created participant: it replaces the first.
   std::string on_join(const msg::Join& j, const WriterId& writer, std::string* refusal, bool* accepted = nullptr);
-  /// A StepDone.
+  /// A StepDone. Its owner is the participant whose Join was accepted for its key (the
+  /// GUID prefix of the Join's writer): one from anyone else stops the run, as does a
+  /// second StepDone writer of the owner; one that comes before its Join waits for it.
   std::string on_done(const msg::StepDone& d, const WriterId& writer, std::string* refusal);
+  /// Refused Joins and StepDones per topic and reason.
+  const RefusalCounts& refusals() const { return refusals_; }
+  /// What the driver knows of a writer outside the roster (discovery data); may be empty.
+  std::function<std::string(const Prefix&)> describe_unknown;
+  /// "'b' (#2, GUID prefix ..., pid 7 on h)" for a joined peer's prefix, else what is known.
+  std::string describe_writer(const Prefix& p) const;
   /// The StepDone writer `writer` lost liveliness or vanished.
   std::string on_lost(const WriterId& writer) const;
 
@@ -177,6 +219,7 @@ class Master {
 
   Config cfg_;
   std::map<uint16_t, Peer> peers_;
+  RefusalCounts refusals_;
   Phase phase_ = Phase::joining;
   bool started_ = false;
   double t_start_ = 0;       // first advance (the roster's clock starts)
