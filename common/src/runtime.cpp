@@ -399,6 +399,25 @@ int DdsRuntime::run_loop() {
                 join_timeout, sc_.domain());
       return exit_code::join_timeout;
     }
+    if (seen_tick && silent > silence_limit && core_->initialized() &&
+        core_->done_step() >= static_cast<int64_t>(sc_.end_step())) {
+      // Every step of the run is done and reported, but no STOP came (seen once in 60
+      // runs of 27 processes under load: the master had published STOP and waited for
+      // this participant to leave). The master decides the run's state in run.jsonl; this
+      // participant's results are complete either way: write them.
+      log.warn("every step done ({} of {}), but no STOP from the time master for {:.1f} s: finishing as complete "
+               "(the run's state is the master's result record)",
+               core_->done_step(), sc_.end_step(), silent);
+      log_profile(core_->done_step());
+      try {
+        node_.finish(ctx_, true);
+      } catch (const std::exception& e) {
+        log.error("finish failed: {}", e.what());
+        return exit_code::failed;
+      }
+      mark_finished(core_->done_step());
+      return exit_code::ok;
+    }
     if (seen_tick && silent > silence_limit) {
       log.error("the time master has been silent for {:.1f} s (no step grant): it died or hung; stopping", silent);
       try { node_.finish(ctx_, false); } catch (...) {}

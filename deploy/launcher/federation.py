@@ -278,6 +278,7 @@ class Federation:
         lost_master = next((c for c, m in exit_codes(self.build).items() if m == "lost the time master"), 6)
         end_at = term_at = None
         hung_master = False
+        zero_no_record = None
         next_stopped_check = 0.0
         td = {"end": None, "end_wall": None, "cause": None, "terminated": [], "killed": [], "stopped": [],
               "exited": {}}
@@ -318,8 +319,14 @@ class Federation:
                     stop = (self.result or {}).get("state") == "stop"
                     end(now, self.GRACE_STOP_S if stop else self.GRACE_ABORT_S,
                         "stop" if stop else "abort" if self.result else "master exited", name)
-                elif code == 0 or (self.result or {}).get("state") == "stop":
-                    end(now, None, "stop")  # STOP reached it: the others write their results, no hurry
+                elif (self.result or {}).get("state") == "stop":
+                    end(now, None, "stop")  # the others write their results: no hurry
+                elif code == 0:
+                    # STOP reached it (the master's record follows at once), or it did every
+                    # step and the master went silent: then GRACE_NO_RECORD_S for the others.
+                    end(now, None if self.result else self.GRACE_NO_RECORD_S, "stop")
+                    if self.result is None and zero_no_record is None:
+                        zero_no_record = now
                 elif code == lost_master:
                     end(now, self.GRACE_LOST_MASTER_S, "lost master", name)
                     hung_master = self.result is None
@@ -343,6 +350,8 @@ class Federation:
                         td["terminated"].append(name)
                         td["killed"].append(name)
                         td["stopped"].append(name)
+            if zero_no_record is not None and self.result is None and now - zero_no_record > 1.5:
+                hung_master = True  # a participant finished, the master wrote nothing: silent
             if hung_master and master in running and master not in td["killed"]:
                 # A hung master does not act on SIGTERM (stopped, or its loop stuck).
                 self._signal(running[master][0], signal.SIGKILL)
@@ -394,6 +403,7 @@ class Federation:
     GRACE_STOP_S = 60.0
     GRACE_DEATH_S = 2.0
     GRACE_LOST_MASTER_S = 0.0
+    GRACE_NO_RECORD_S = 10.0
     KILL_AFTER_TERM_S = 0.5
 
     def _results_complete(self, name):

@@ -18,6 +18,9 @@ that no other test's fixed domain is used).
      the crash in teardown.crashes, the console says so.
   5. With --all-hosts-netns (when root with ip netns): a stopped service on host h2, its
      own network namespace: nothing left, the namespaces removed.
+  6. The master stopped after the last grant (counter-c hung at the last step): the
+     participants that did every step write their results as complete and exit 0, the
+     launcher ends the rest, reports the run not complete, nothing left.
 
 The times (ABORT to launcher return, hang to launcher return) are printed, not asserted.
 
@@ -205,6 +208,43 @@ with tempfile.TemporaryDirectory(prefix="aar-test-teardown-") as d:
     check((out / "counter-c.finished").exists() and summ["exit_codes"]["counter-c"] == 0,
           f"{label}: counter-c wrote its results and exited 0")
     check(not processes_of(out), f"{label}: no process of the run left")
+
+    # 6. The master stopped after the last grant: counter-c hangs at the last step (199 of
+    #    200; the master waits, step deadline 60 s), counter-a and counter-b have done
+    #    every step when the master is stopped. They hear no STOP for 3 s and write their
+    #    results as complete (runtime.cpp), exit 0; the launcher ends the rest after
+    #    GRACE_NO_RECORD_S and reports the run failed (no result record), nothing left.
+    label = "no-stop"
+    out = Path(d) / label
+    scen = scenario(d, "tds").read_text().replace("duration_s: 60", "duration_s: 2, step_deadline_s: 60").replace(
+        "initial: 3, work_us: 2000}", "initial: 3, work_us: 2000, hang_at_step: 199}")
+    (Path(d) / "tds.yaml").write_text(scen)
+    p = subprocess.Popen(["/usr/bin/python3", str(SRC / "deploy/launcher/aarsim.py"), "--build", str(BUILD), "run",
+                          str(Path(d) / "tds.yaml"), "--out", str(out), "--no-plots", "--quiet"],
+                         stderr=subprocess.PIPE, text=True)
+    until = time.monotonic() + 120
+    hung = False
+    while time.monotonic() < until and p.poll() is None and not hung:
+        try:
+            hung = "scripted hang at step 199" in (out / "counter-c.log").read_text()
+        except OSError:
+            pass
+        time.sleep(0.05)
+    time.sleep(0.5)  # counter-a and counter-b finish step 199 (they had its grant)
+    pid = pid_of(out, "time-master")
+    check(hung and pid is not None, f"{label}: counter-c hung at the last step, the master alive")
+    if pid:
+        os.kill(pid, signal.SIGSTOP)
+    t0 = time.time()
+    err = p.communicate(timeout=120)[1]
+    codes = json.loads((out / "exit_codes.json").read_text())
+    check(codes.get("counter-a") == 0 and codes.get("counter-b") == 0 and (out / "counter-a.finished").exists()
+          and (out / "counter-b.finished").exists(),
+          f"{label}: the participants that did every step wrote their results and exited 0 ({codes})")
+    check("finishing as complete" in (out / "counter-a.log").read_text(), f"{label}: counter-a says why")
+    check(p.returncode != 0, f"{label}: without the master's STOP the run is not reported complete ({p.returncode})")
+    check(not processes_of(out), f"{label}: no process of the run left ({processes_of(out)})")
+    print(f"master stopped after the last grant: launcher returned {time.time() - t0:.2f} s after the SIGSTOP")
 
     # 3. A campaign of DDS runs (two at once) interrupted by SIGTERM: the runs under way
     #    are stopped, no further one starts, nothing is left.
