@@ -7,6 +7,7 @@
 #include <fastdds/dds/log/Log.hpp>
 #include <spdlog/spdlog.h>
 
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -107,6 +108,11 @@ class Participant::Listener : public dds::DomainParticipantListener {
 
   void on_participant_discovery(dds::DomainParticipant*, eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
     using S = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
+    if (info.status == S::REMOVED_PARTICIPANT || info.status == S::DROPPED_PARTICIPANT) {
+      std::lock_guard<std::mutex> lock(m_);
+      remotes_.erase(key_of(info.info.m_guid.guidPrefix));
+      return;
+    }
     if (info.status != S::DISCOVERED_PARTICIPANT) return;
     const std::string g = prefix(info.info.m_guid.guidPrefix);
     const std::string n = info.info.m_participantName.to_string();
@@ -121,9 +127,12 @@ class Participant::Listener : public dds::DomainParticipantListener {
     {
       std::lock_guard<std::mutex> lock(m_);
       names_[g] = n;
-      std::array<uint8_t, 12> key{};
-      for (size_t i = 0; i < key.size(); ++i) key[i] = info.info.m_guid.guidPrefix.value[i];
+      const auto key = key_of(info.info.m_guid.guidPrefix);
       described_[key] = d;
+      auto& r = remotes_[key];
+      r.prefix = key;
+      r.name = n;
+      if (r.since == std::chrono::steady_clock::time_point{}) r.since = std::chrono::steady_clock::now();
     }
     if (!secure_ || !log_) return;
     if (info.info.identity_token_.class_id().empty()) {
@@ -139,6 +148,13 @@ class Participant::Listener : public dds::DomainParticipantListener {
 
   void onParticipantAuthentication(dds::DomainParticipant*,
                                    eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override {
+    if (info.status == eprosima::fastrtps::rtps::ParticipantAuthenticationInfo::AUTHORIZED_PARTICIPANT) {
+      std::lock_guard<std::mutex> lock(m_);
+      auto& r = remotes_[key_of(info.guid.guidPrefix)];
+      r.prefix = key_of(info.guid.guidPrefix);
+      r.authenticated = true;
+      if (r.since == std::chrono::steady_clock::time_point{}) r.since = std::chrono::steady_clock::now();
+    }
     if (!log_) return;
     const std::string g = prefix(info.guid.guidPrefix);
     std::string n;
@@ -162,6 +178,21 @@ class Participant::Listener : public dds::DomainParticipantListener {
     }
   }
 
+  std::vector<Participant::Remote> remotes() const {
+    std::lock_guard<std::mutex> lock(m_);
+    std::vector<Participant::Remote> v;
+    const auto now = std::chrono::steady_clock::now();
+    for (const auto& [k, r] : remotes_) {
+      Participant::Remote x;
+      x.prefix = k;
+      x.name = r.name;
+      x.authenticated = r.authenticated;
+      x.seen_s = std::chrono::duration<double>(now - r.since).count();
+      v.push_back(x);
+    }
+    return v;
+  }
+
   std::string describe(const std::array<uint8_t, 12>& p) const {
     std::lock_guard<std::mutex> lock(m_);
     auto it = described_.find(p);
@@ -174,6 +205,18 @@ class Participant::Listener : public dds::DomainParticipantListener {
     o << p;
     return o.str();
   }
+  static std::array<uint8_t, 12> key_of(const eprosima::fastrtps::rtps::GuidPrefix_t& p) {
+    std::array<uint8_t, 12> k{};
+    for (size_t i = 0; i < k.size(); ++i) k[i] = p.value[i];
+    return k;
+  }
+  struct State {
+    std::array<uint8_t, 12> prefix{};
+    std::string name;
+    bool authenticated = false;
+    std::chrono::steady_clock::time_point since{};
+  };
+  std::map<std::array<uint8_t, 12>, State> remotes_;
   std::shared_ptr<spdlog::logger> log_;
   bool secure_;
   mutable std::mutex m_;
@@ -345,6 +388,10 @@ dds::DataReader* Participant::create_reader(dds::Topic* t, const char* profile) 
 void Participant::remove_reader(dds::DataReader* r) {
   r->delete_contained_entities();
   subscriber_->delete_datareader(r);
+}
+
+std::vector<Participant::Remote> Participant::remotes() const {
+  return listener_ ? listener_->remotes() : std::vector<Remote>{};
 }
 
 std::string Participant::describe_remote(const std::array<uint8_t, 12>& prefix) const {

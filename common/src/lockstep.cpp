@@ -149,6 +149,50 @@ std::string Owners::twice(const char* topic, uint32_t key, uint32_t stamp, const
          std::to_string(stamp) + ": two different samples from its owner " + describe(owner);
 }
 
+// ---- secure start -----------------------------------------------------------------
+
+SecureStart secure_start(const RosterEntry& self, const std::vector<RosterEntry>& roster,
+                         const std::vector<RemoteView>& remotes, double since_s, double bound_s, double stagger_s) {
+  SecureStart r;
+  std::string stuck, missing;
+  bool all = true;
+  for (const auto& e : roster) {
+    if (e.index == self.index) continue;
+    bool ok = false, seen = false;
+    double seen_s = 0;
+    for (const auto& x : remotes) {
+      if (x.name != e.name) continue;
+      ok = ok || x.authenticated;
+      seen = true;
+      seen_s = std::max(seen_s, x.seen_s);
+    }
+    if (ok) continue;
+    all = false;
+    const std::string who = "'" + e.name + "'";
+    missing += (missing.empty() ? "" : ", ") + who + (seen ? " (seen, handshake not complete)" : " (not seen)");
+    if (seen && e.index < self.index && seen_s > bound_s)
+      stuck += (stuck.empty() ? "" : ", ") + who + " (seen " + std::to_string(static_cast<int>(seen_s)) + " s ago)";
+  }
+  if (all) {
+    r.kind = SecureStart::ready;
+    return r;
+  }
+  if (!stuck.empty()) {
+    r.kind = SecureStart::recreate;
+    r.why = "the DDS Security handshake with " + stuck + " did not complete within " +
+            std::to_string(bound_s).substr(0, 4) + " s";
+    return r;
+  }
+  if (since_s > 2 * bound_s + stagger_s) {
+    r.kind = SecureStart::recreate;
+    r.why = "not authenticated with " + missing + " " + std::to_string(static_cast<int>(since_s)) +
+            " s after creation";
+    return r;
+  }
+  r.why = missing;
+  return r;
+}
+
 // ---- Participant ------------------------------------------------------------------
 
 Participant::Participant(detail::Ports& ports, Node& node, NodeContext& ctx)

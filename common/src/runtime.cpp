@@ -3,6 +3,8 @@
 // protocol says (idl/PROTOCOL.md).
 #include <unistd.h>
 
+#include <cstdlib>
+
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -41,6 +43,8 @@ lockstep::WriterId writer_id(const dds::SampleInfo& info) {
 }
 
 std::atomic<bool> g_stop_signal{false};
+// DdsRuntime::run's answer "make a fresh DDS participant and start again" (never an exit code).
+constexpr int kRecreate = -1000;
 void on_signal(int) { g_stop_signal = true; }
 
 /// The DDS driver of one participant: readers and writers for the node's ports and the
@@ -65,9 +69,14 @@ class DdsRuntime {
 
   int run() {
     int code = run_loop();
-    write_refusals();
+    if (code != kRecreate) write_refusals();
     return code;
   }
+  /// Secure runs: before the Join, every other roster participant authenticated
+  /// (lockstep::secure_start). Returns 0 when ready, kRecreate, or an exit code.
+  int secure_start();
+  std::string last_recreate_reason;
+  double authenticated_s = -1;
 
  private:
   int run_loop();
@@ -241,6 +250,11 @@ int DdsRuntime::run_loop() {
       t.join();
     }
   } stop_heartbeat{beating, heartbeat};
+
+  if (dds_.secure()) {
+    const int code = secure_start();
+    if (code != 0) return code;
+  }
 
   msg::Join j;
   lockstep::stamp(j.header(), sc_.run_id(), 0, sc_.dt());
@@ -437,6 +451,43 @@ void DdsRuntime::mark_finished(int64_t step) {
   f << "{\"participant\": \"" << self_.name << "\", \"step\": " << step << ", \"pid\": " << getpid() << "}\n";
 }
 
+int DdsRuntime::secure_start() {
+  const auto t0 = Clock::now();
+  const double bound = sc_.get<double>("security.handshake_timeout_s");
+  const double give_up = sc_.get<double>("run.join_timeout_s") + 5.0;
+  // Participants of a secure run are created 0.25 s x roster index apart (security_for).
+  uint16_t top = 0;
+  for (const auto& e : sc_.roster()) top = std::max(top, e.index);
+  const double stagger = 0.25 * top;
+  std::string last_wait;
+  while (true) {
+    if (g_stop_signal) {
+      log_->error("interrupted by a signal");
+      return exit_code::aborted;
+    }
+    std::vector<lockstep::RemoteView> v;
+    for (const auto& r : dds_.remotes()) v.push_back({r.name, r.authenticated, r.seen_s});
+    const double since = seconds(Clock::now() - t0);
+    auto d = lockstep::secure_start(self_, sc_.roster(), v, since, bound, stagger);
+    if (d.kind == lockstep::SecureStart::ready) {
+      authenticated_s = since;
+      log_->info("DDS security: authenticated every roster participant after {:.2f} s", since);
+      return 0;
+    }
+    if (d.kind == lockstep::SecureStart::recreate) {
+      last_recreate_reason = d.why;
+      return kRecreate;
+    }
+    if (since > give_up) {
+      log_->error("DDS security: not authenticated with {} after {:.0f} s: is every participant of the roster "
+                  "running with this run's material?",
+                  d.why, since);
+      return exit_code::join_timeout;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+}
+
 // After reporting an error: wait (briefly) for the master's ABORT, then exit.
 int DdsRuntime::wait_for_abort(int code) {
   auto until = Clock::now() + std::chrono::seconds(5);
@@ -492,13 +543,60 @@ int run_node(int argc, char** argv, const std::string& role, NodeFactory factory
     }
     if (args.domain >= 0) sc.set_domain(args.domain);
     auto log = make_logger(self.name, args.run_dir, args.quiet);
-    Participant dds(sc.domain(), sc.get<std::string>("run.qos_profile"), self.name,
-                    security_for(sc, self.name, log));
-    auto node = factory();
-    DdsRuntime rt(sc, self, args.run_dir, log, dds, *node, args.debug);
-    int code = rt.run();
-    log->flush();
-    return code;
+    Security sec = security_for(sc, self.name, log);
+    // A secure start whose handshakes did not complete is renewed with a fresh DDS
+    // participant (a new GUID prefix, new handshakes); the master takes its new Join for
+    // the same roster entry (same pid and host) before INIT. Recorded for the bench in
+    // <run_dir>/<name>_auth.json.
+    const int max_recreations = sec.enabled ? sc.get<int>("security.max_recreations") : 0;
+    std::vector<std::string> reasons;
+    if (sec.enabled) {
+      if (const char* stall = std::getenv("AAR_TEST_FIRST_SECURITY_DIR")) {
+        // Test hook (tests/security): the first DDS participant gets another CA's
+        // material, so that none of its handshakes can complete.
+        Security first = Security::from_dir(stall, self.name);
+        first.log = log;
+        first.start_delay_s = sec.start_delay_s;
+        Participant dds(sc.domain(), sc.get<std::string>("run.qos_profile"), self.name, first);
+        auto node = factory();
+        DdsRuntime rt(sc, self, args.run_dir, log, dds, *node, args.debug);
+        int code = rt.run();
+        if (code != kRecreate) return code;
+        reasons.push_back(rt.last_recreate_reason);
+        log->warn("DDS security: re-creating the DDS participant (attempt 2): {}", rt.last_recreate_reason);
+        sec.start_delay_s = 0;
+      }
+    }
+    while (true) {
+      Participant dds(sc.domain(), sc.get<std::string>("run.qos_profile"), self.name, sec);
+      auto node = factory();
+      DdsRuntime rt(sc, self, args.run_dir, log, dds, *node, args.debug);
+      int code = rt.run();
+      if (sec.enabled && code != kRecreate && !args.run_dir.empty()) {
+        nlohmann::json j;
+        j["participant"] = self.name;
+        j["recreations"] = reasons.size();
+        j["reasons"] = reasons;
+        j["authenticated_s"] = rt.authenticated_s >= 0 ? nlohmann::json(rt.authenticated_s) : nlohmann::json();
+        std::ofstream(std::filesystem::path(args.run_dir) / (self.name + "_auth.json")) << j.dump() << "\n";
+      }
+      if (code == kRecreate) {
+        reasons.push_back(rt.last_recreate_reason);
+        if (static_cast<int>(reasons.size()) > max_recreations) {
+          log->error("DDS security: {} (still after {} re-creations of the DDS participant); waiting for the "
+                     "master's join timeout",
+                     rt.last_recreate_reason, max_recreations);
+          code = exit_code::join_timeout;
+        } else {
+          log->warn("DDS security: re-creating the DDS participant (attempt {}): {}", reasons.size() + 1,
+                    rt.last_recreate_reason);
+          sec.start_delay_s = 0;
+          continue;
+        }
+      }
+      log->flush();
+      return code;
+    }
   } catch (const ScenarioError& e) {
     std::cerr << "aar-" << role << ": " << e.what() << "\n";
     return exit_code::bad_input;

@@ -16,6 +16,11 @@ std::vector<Param> security_section() {
       {"security.dir", T::String, "\"\"", 0, 0, "",
        "folder made by `deploy/aar certs DIR --scenario FILE` (relative: to the working directory); each "
        "participant uses DIR/participants/<its roster name>/"},
+      {"security.handshake_timeout_s", T::Float, "3", 0.5, 60, "s",
+       "a participant whose DDS Security handshake with a roster participant of a lower index has not "
+       "completed this long after it saw it re-creates its DDS participant (idl/PROTOCOL.md \"Secure start\")"},
+      {"security.max_recreations", T::Int, "4", 0, 20, "",
+       "re-creations of the DDS participant before a participant waits for the join timeout instead"},
   };
 }
 

@@ -317,7 +317,8 @@ def main():
     k = sub.add_parser("check", help="validate a scenario")
     k.add_argument("scenario")
     b = sub.add_parser("bench", help="benchmarks (deploy/launcher/BENCH.md)")
-    b.add_argument("what", choices=["lockstep", "federation", "campaign", "scaling", "scale", "soak", "teardown"])
+    b.add_argument("what", choices=["lockstep", "federation", "campaign", "scaling", "scale", "soak", "teardown",
+                                    "security-starts"])
     b.add_argument("--coupled", action="store_true",
                    help="lockstep: participants exchange data every step (test mode counter) instead of idling")
     b.add_argument("--repeats", type=int, help="runs per figure, medians printed (default 3; campaign 2)")
@@ -331,7 +332,7 @@ def main():
     b.add_argument("--jobs", type=int, help="campaign: runs at once (default: cores)")
     b.add_argument("--attempts", type=int, default=8, help="campaign: docking attempts per measured run")
     b.add_argument("--in-process", action="store_true", help="soak: one aar-federation process")
-    b.add_argument("--runs", type=int, default=20, help="teardown: runs (20)")
+    b.add_argument("--runs", type=int, help="teardown: runs (20); security-starts: runs (30)")
     b.add_argument("--receivers", type=int, default=8, help="teardown: receivers per run (8: 27 processes)")
     b.add_argument("--lease", type=float, help="teardown: participant lease [s] instead of infinite (before: 2)")
     p = sub.add_parser("replay", help="publish recorded topics (MCAP) into a federation next to live services")
@@ -398,7 +399,9 @@ def main():
         if a.what == "campaign":
             sys.exit(bench.campaign_bench(a.build, run_one, rep or 2, a.seeds, a.jobs, attempts=a.attempts))
         if a.what == "teardown":
-            sys.exit(bench.teardown_repeat(a.build, run_one, a.runs, a.receivers, a.duration or 5.0, a.lease))
+            sys.exit(bench.teardown_repeat(a.build, run_one, a.runs or 20, a.receivers, a.duration or 5.0, a.lease))
+        if a.what == "security-starts":
+            sys.exit(bench.security_starts(a.build, run_one, a.runs or 30))
         if a.what == "soak":
             sys.exit(bench.soak(a.build, a.steps or 1_000_000, a.in_process, a.window))
         sys.exit(bench.lockstep(a.build, a.steps or 3000, a.secure, rep or 3, 8 if a.window is None else a.window,

@@ -899,6 +899,79 @@ def teardown_repeat(build, run_one, runs=20, receivers=8, duration_s=5.0, lease_
     return 1 if failures or crashes else 0
 
 
+def security_starts(build, run_one, runs=30):
+    """`deploy/aar bench security-starts --runs N`: N secure starts of the counters roster
+    (time master + 3 test participants, 1.5 s simulated), one after the other on a free
+    domain, with material from make_certs.py; counts the runs whose participants all
+    authenticated every other one on the first try, those that completed after a
+    participant re-created its DDS participant (a handshake that did not complete within
+    security.handshake_timeout_s; <name>_auth.json), and the failed ones
+    (idl/PROTOCOL.md "Secure start")."""
+    m = missing(build, ["aar-time-master", "aar-test-participant"])
+    if m:
+        print(f"aar bench security-starts: {m}", file=sys.stderr)
+        return 2
+    header("security-starts")
+    counts = {"first try": 0, "after re-creation": 0, "failed": 0}
+    reasons, failures, walls, auth_s = [], [], [], []
+    with tempfile.TemporaryDirectory() as d:
+        scen = Path(d) / "secure-counters.yaml"
+        material = Path(d) / "certs"
+        plain = ("name: counters\nseed: 3\nrun: {dt_s: 0.01, duration_s: 1.5, progress_interval_s: 100}\n"
+                 "participants:\n  - {name: counter-a, role: test}\n"
+                 "  - {name: counter-b, role: test, test: {initial: 5}}\n"
+                 "  - {name: counter-c, role: test, test: {mode: sum, initial: 3}}\n")
+        (Path(d) / "plain.yaml").write_text(plain)
+        r = subprocess.run([sys.executable, str(ROOT / "deploy" / "security" / "make_certs.py"), str(material),
+                            "--scenario", str(Path(d) / "plain.yaml")], capture_output=True, text=True)
+        if r.returncode != 0:
+            print(f"aar bench security-starts: make_certs failed: {r.stderr.strip()}", file=sys.stderr)
+            return 1
+        scen.write_text(plain + f"security: {{enabled: true, dir: {material}}}\n")
+        for i in range(runs):
+            t0 = time.monotonic()
+            code, run_dir, summary = run_one(build, scen, Path(d) / f"run-{i}", domain="auto", quiet=True,
+                                             plots=False)
+            walls.append(time.monotonic() - t0)
+            recreated = []
+            for f in sorted(Path(run_dir).glob("*_auth.json")) if run_dir else []:
+                try:
+                    j = json.loads(f.read_text())
+                except ValueError:
+                    continue
+                if j.get("authenticated_s") is not None:
+                    auth_s.append(float(j["authenticated_s"]))
+                if j.get("recreations"):
+                    recreated.append(f"{j['participant']} x{j['recreations']}: {'; '.join(j.get('reasons') or [])}")
+            if code != 0:
+                counts["failed"] += 1
+                kept = keep_failed(run_dir, "security-starts") if run_dir else None
+                f = (summary or {}).get("failure") or {}
+                failures.append(f"run {i + 1}: exit {code}: {f.get('participant')} {f.get('reason')} "
+                                f"(run folder kept in {kept})")
+                what = "FAILED"
+            elif recreated:
+                counts["after re-creation"] += 1
+                reasons.extend(f"run {i + 1}: {x}" for x in recreated)
+                what = "completed after re-creation: " + ", ".join(x.split(':')[0] for x in recreated)
+            else:
+                counts["first try"] += 1
+                what = "first try"
+            note(f"run {i + 1}/{runs}: {what} ({walls[-1]:.1f} s wall)")
+    print(f"security-starts: {runs} secure starts of 4 participants (counters roster, 150 steps), "
+          f"median wall {med(walls):.1f} s per run; every participant authenticated the others after "
+          f"median {med(auth_s):.2f} s, max {max(auth_s) if auth_s else NAN:.2f} s")
+    print(f"  authenticated on the first try:   {counts['first try']}")
+    print(f"  after re-creation:                {counts['after re-creation']}")
+    print(f"  failed:                           {counts['failed']}")
+    for x in reasons:
+        print(f"  re-created: {x}")
+    footer()
+    for f in failures:
+        print(f"aar bench security-starts: FAILED: {f}", file=sys.stderr)
+    return 1 if failures else 0
+
+
 # ---------------------------------------------------------------- soak
 
 def soak(build, steps=1_000_000, in_process=False, window=None, scenario=DEFAULT_SCENARIO):

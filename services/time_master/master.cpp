@@ -247,6 +247,22 @@ int TimeMaster::run_loop() {
       case lockstep::Master::Action::abort:
         if (a.roster) {
           // The roster never completed: say so, tell whoever is there, exit join_timeout.
+          if (dds_.secure()) {
+            // Who the master could not authenticate (a participant joins only once it has
+            // authenticated everyone: idl/PROTOCOL.md "Secure start").
+            std::string unauth;
+            const auto remotes = dds_.remotes();
+            for (const auto& [i, p] : core_->peers()) {
+              if (p.joined) continue;
+              bool ok = false;
+              for (const auto& r : remotes) ok = ok || (r.name == p.entry.name && r.authenticated);
+              if (!ok) unauth += (unauth.empty() ? "" : ", ") + p.entry.name;
+            }
+            a.reason += unauth.empty() ? "; DDS Security: each missing one authenticated with the master, not yet "
+                                         "with every other participant"
+                                       : "; DDS Security: not authenticated with the master: " + unauth;
+            a.tick.reason(a.reason.substr(0, 255));
+          }
           log_->error("{}", a.reason);
           record_result(exit_code::join_timeout, a.reason);
           publish(a.tick);

@@ -779,4 +779,41 @@ TEST(LockstepCore, WiringCheckNamesAnInputNobodyProduces) {
       << j;
 }
 
+TEST(LockstepCore, SecureStartWaitsForEveryHandshakeAndTheHigherIndexRenewsAStuckOne) {
+  // Roster: time-master 0, a 1, b 2, c 3 (scenario_text). b decides.
+  Bus bus(1);
+  const auto roster = bus.sc.roster();
+  const RosterEntry& b = bus.members[1]->entry;
+  using lockstep::RemoteView;
+  using lockstep::SecureStart;
+  std::vector<RemoteView> all = {{"time-master", true, 1}, {"a", true, 1}, {"c", true, 1}};
+  EXPECT_EQ(lockstep::secure_start(b, roster, all, 1.0, 3.0).kind, SecureStart::ready);
+  // the master seen 2 s ago, handshake not complete: wait (within the bound)
+  std::vector<RemoteView> v = {{"time-master", false, 2}, {"a", true, 2}, {"c", true, 2}};
+  auto d = lockstep::secure_start(b, roster, v, 2.0, 3.0);
+  EXPECT_EQ(d.kind, SecureStart::wait);
+  EXPECT_NE(d.why.find("'time-master' (seen, handshake not complete)"), std::string::npos) << d.why;
+  // ... 3.5 s ago: b (index 2 > 0) renews it
+  v[0].seen_s = 3.5;
+  d = lockstep::secure_start(b, roster, v, 3.5, 3.0);
+  EXPECT_EQ(d.kind, SecureStart::recreate);
+  EXPECT_NE(d.why.find("handshake with 'time-master' (seen 3 s ago) did not complete within 3.00 s"),
+            std::string::npos)
+      << d.why;
+  // stuck with c (a higher index): c renews it; b waits up to 2 bounds + the stagger
+  v = {{"time-master", true, 5}, {"a", true, 5}, {"c", false, 5}};
+  EXPECT_EQ(lockstep::secure_start(b, roster, v, 5.0, 3.0, 0.75).kind, SecureStart::wait);
+  EXPECT_EQ(lockstep::secure_start(b, roster, v, 6.8, 3.0, 0.75).kind, SecureStart::recreate);
+  // a participant never seen: wait, then renew after 2 bounds (its handshake may be stuck
+  // so early that discovery did not report it)
+  v = {{"time-master", true, 1}, {"a", true, 1}};
+  d = lockstep::secure_start(b, roster, v, 5.0, 3.0);
+  EXPECT_EQ(d.kind, SecureStart::wait);
+  EXPECT_NE(d.why.find("'c' (not seen)"), std::string::npos) << d.why;
+  EXPECT_EQ(lockstep::secure_start(b, roster, v, 6.1, 3.0).kind, SecureStart::recreate);
+  // an authenticated second participant of the same name (a re-created one) counts
+  v = {{"time-master", true, 1}, {"a", false, 9}, {"a", true, 0.2}, {"c", true, 1}};
+  EXPECT_EQ(lockstep::secure_start(b, roster, v, 9.0, 3.0).kind, SecureStart::ready);
+}
+
 }  // namespace

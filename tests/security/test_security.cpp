@@ -82,13 +82,17 @@ struct RunResult {
   std::string logs;  // every <name>.log of the run, concatenated
 };
 
-RunResult run_federation_once(const std::string& scen, const fs::path& run_dir) {
+/// `env`: extra environment of one participant (name -> "NAME=value").
+RunResult run_federation_once(const std::string& scen, const fs::path& run_dir,
+                              const std::map<std::string, std::string>& env = {}) {
   fs::create_directories(run_dir);
   std::vector<Process> ps;
   for (const auto& n : kCounters) {
+    std::vector<std::string> e;
+    if (env.count(n)) e.push_back(env.at(n));
     ps.push_back(spawn({bin("aar-test-participant"), "--scenario", scen, "--name", n, "--run-dir", run_dir.string(),
                         "--quiet"},
-                       (run_dir / (n + ".out")).string()));
+                       (run_dir / (n + ".out")).string(), {}, e));
   }
   Process m = spawn({bin("aar-time-master"), "--scenario", scen, "--run-dir", run_dir.string()},
                     (run_dir / "time-master.out").string());
@@ -101,19 +105,9 @@ RunResult run_federation_once(const std::string& scen, const fs::path& run_dir) 
   return r;
 }
 
-// Fast DDS 2.9.1 now and then leaves one pair of secure participants without a
-// completed handshake (deploy/security/README.md); their samples never flow and the run
-// stops at INIT. Such a run is flown once more (the logs of both are kept, so what the
-// first saw of a rogue still counts); a failure that persists still fails the test.
-RunResult run_federation(const std::string& scen, const fs::path& run_dir) {
-  RunResult r = run_federation_once(scen, run_dir);
-  if (r.master == 0 || r.logs.find("step 0 missed its deadline") == std::string::npos) return r;
-  std::printf("secure run stopped at INIT (a handshake never completed, Fast DDS 2.9.1): flown again\n");
-  const std::string first = r.logs;
-  r = run_federation_once(scen, run_dir.string() + "-again");
-  r.logs = first + r.logs;
-  return r;
-}
+// A secure start authenticates every time (idl/PROTOCOL.md "Secure start"): a handshake
+// that does not complete is renewed by the participant itself, so the run is flown once.
+RunResult run_federation(const std::string& scen, const fs::path& run_dir) { return run_federation_once(scen, run_dir); }
 
 struct RogueResult {
   int code = -999;
@@ -191,10 +185,38 @@ TEST(Security, ClosedFormMatchesAPlainRunAndASecureRunGivesTheSameBits) {
     EXPECT_EQ(s.traces.at(n), p.traces.at(n)) << n;
     EXPECT_EQ(read_file(dir.path() / "secure" / (n + ".digest")), read_file(dir.path() / "plain" / (n + ".digest")));
   }
-  // Every participant authenticated the three others.
+  // Every participant authenticated the three others (more if one re-created its DDS
+  // participant; its *_auth.json says so).
   size_t auth = 0;
   for (size_t at = 0; (at = s.logs.find(") authenticated", at)) != std::string::npos; ++at) ++auth;
-  EXPECT_EQ(auth, 12u) << s.logs;
+  EXPECT_GE(auth, 12u) << s.logs;
+  for (const auto& n : kCounters)
+    EXPECT_NE(read_file(dir.path() / "secure" / (n + "_auth.json")).find("\"authenticated_s\":"), std::string::npos);
+}
+
+TEST(Security, AStalledHandshakeIsRenewedByReCreatingTheParticipantAndTheRunCompletes) {
+  // GIVEN counter-b's first DDS participant made with another CA's material (test hook
+  // AAR_TEST_FIRST_SECURITY_DIR), so that none of its handshakes can complete; THEN
+  // after security.handshake_timeout_s it re-creates its DDS participant with the run's
+  // material, joins, and the run completes with the closed-form traces, flown once.
+  TempDir dir("sec-recreate");
+  const auto s0 = dir.write("s0.yaml", scenario(87, ""));
+  const auto material = certs(dir, s0);
+  const auto foreign = certs(dir, s0, "foreign");
+  const auto secure = dir.write("secure.yaml", scenario(87, material));
+  RunResult r = run_federation_once(secure, dir.path() / "run", {{"counter-b", "AAR_TEST_FIRST_SECURITY_DIR=" + foreign}});
+  expect_unchanged(r);
+  const std::string b = read_file(dir.path() / "run" / "counter-b.log");
+  EXPECT_NE(b.find("DDS security: re-creating the DDS participant (attempt 2): the DDS Security handshake with"),
+            std::string::npos)
+      << b;
+  const std::string auth = read_file(dir.path() / "run" / "counter-b_auth.json");
+  EXPECT_NE(auth.find("\"recreations\":1"), std::string::npos) << auth;
+  for (const char* n : {"counter-a", "counter-c"})
+    EXPECT_NE(read_file(dir.path() / "run" / (std::string(n) + "_auth.json")).find("\"recreations\":0"),
+              std::string::npos)
+        << n;
+  std::printf("re-created: %s", auth.c_str());
 }
 
 TEST(Security, PlainRunIsOpenToAForgedAbort) {

@@ -85,6 +85,8 @@ struct Security {
 /// Participants of one run are created 0.25 s apart (start_delay_s = 0.25 * roster
 /// index): with Fast DDS 2.9.1, secure participants created in the same instant left
 /// one pair unauthenticated forever in about 1 run of 10 here (never with 0.3 s apart).
+/// A handshake that still does not complete is renewed by re-creating the participant
+/// (run_node; idl/PROTOCOL.md "Secure start").
 Security security_for(const Scenario& sc, const std::string& name, std::shared_ptr<spdlog::logger> log = nullptr);
 
 class Participant {
@@ -116,6 +118,17 @@ class Participant {
   /// and pid and host where it announced them (aarsim participants do, as the
   /// properties aar.pid and aar.host; Cyclone DDS as __Pid and __Hostname); "" if unknown.
   std::string describe_remote(const std::array<uint8_t, 12>& prefix) const;
+  /// The remote participants discovery and DDS Security told about (removed ones
+  /// dropped): name as announced, whether the handshake with it completed
+  /// (authenticated; always false in a plain run), seconds since it was first seen.
+  struct Remote {
+    std::array<uint8_t, 12> prefix{};
+    std::string name;
+    bool authenticated = false;
+    double seen_s = 0.0;
+  };
+  std::vector<Remote> remotes() const;
+  bool secure() const { return secure_; }
   /// This participant's GUID prefix.
   std::array<uint8_t, 12> prefix() const;
   /// Deletes a reader and its read conditions, conditions first: Debian's Fast DDS 2.9 is

@@ -25,6 +25,28 @@
 
 namespace aar::lockstep {
 
+/// A secure start (idl/PROTOCOL.md "Secure start"): a participant writes its Join only
+/// once it has authenticated every other roster participant (the time master included);
+/// a handshake that has not completed within a bound is renewed by re-creating the DDS
+/// participant, by the one of the pair with the higher roster index.
+struct RemoteView {
+  std::string name;      // as announced in discovery (the roster name of aarsim participants)
+  bool authenticated = false;
+  double seen_s = 0;     // since it was first seen (discovery)
+};
+struct SecureStart {
+  enum Kind { wait, ready, recreate } kind = wait;
+  std::string why;       // recreate: the handshakes that did not complete; wait: who is missing
+};
+/// `since_s`: seconds since this participant's DDS participant was created; `bound_s`:
+/// the handshake bound (security.handshake_timeout_s). Recreate when a roster peer of a
+/// lower index was seen more than bound_s ago and is not authenticated, or when any
+/// roster peer is still not authenticated 2 bound_s (+ the roster's start stagger) after
+/// creation.
+SecureStart secure_start(const RosterEntry& self, const std::vector<RosterEntry>& roster,
+                         const std::vector<RemoteView>& remotes, double since_s, double bound_s,
+                         double stagger_s = 0.0);
+
 /// The participant's side of the protocol for one node.
 class Participant {
  public:
