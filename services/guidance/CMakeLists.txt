@@ -1,6 +1,6 @@
 # Guidance service: DDS-free ILC model (laws, docking cycle, initial value estimator),
 # a small store of learned offsets (JSON file), the node, and a thin main (aar-guidance).
-add_library(aar_guidance_model STATIC model/ilc.cpp model/initial_value.cpp model/docking_cycle.cpp
+add_library(aar_guidance_model STATIC model/ilc.cpp model/initial_value.cpp model/docking_cycle.cpp model/drogue_tracker.cpp
   model/envelope.cpp)
 target_include_directories(aar_guidance_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/model)
 target_link_libraries(aar_guidance_model PUBLIC aar_physics Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json)

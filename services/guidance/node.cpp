@@ -2,6 +2,7 @@
 
 #include "aar/convert.h"
 
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <spdlog/fmt/fmt.h>
@@ -73,6 +74,11 @@ void GuidanceNode::configure(NodeContext& ctx) {
   cp.standby_tolerance_m = sc.get<double>(k + "standby_tolerance_m");
   cp.settle_timeout_s = sc.get<double>(k + "settle_timeout_s");
   cp.start_reference_d = scenario_vec3(sc, r + "start_d_m");
+  cp.drogue_tracker = sc.get<bool>(k + "drogue_tracker");
+  cp.tracker.sigma_a = sc.get<double>(k + "tracker_sigma_a_mps2");
+  cp.tracker.sigma_m = sc.get<double>(k + "tracker_sigma_m");
+  cp.tracker.period_s = 1.0 / sc.get<double>(r + "sensor.rate_hz");
+  cp.tracker.gap_s = std::max(cp.sensor_timeout_s, 2.0 * cp.tracker.period_s);
 
   // Flight condition and the pendulum estimator (Eqs. 17-22).
   altitude_m_ = sc.get<double>("tanker.altitude_m");

@@ -1,4 +1,5 @@
-add_executable(test_guidance_model test_ilc_terminal_model.cpp test_initial_value.cpp test_cycle.cpp)
+add_executable(test_guidance_model test_ilc_terminal_model.cpp test_initial_value.cpp test_cycle.cpp
+  test_tracker.cpp)
 target_link_libraries(test_guidance_model PRIVATE aar_guidance_model GTest::gtest_main)
 gtest_discover_tests(test_guidance_model DISCOVERY_TIMEOUT 60)
 

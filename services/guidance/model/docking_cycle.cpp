@@ -69,7 +69,7 @@ Eigen::Vector3d DockingCycle::Welford::var() const {
 }
 
 DockingCycle::DockingCycle(const CycleParams& p, const IlcLaw& law, const std::string& where)
-    : p_(p), law_(law) {
+    : p_(p), law_(law), tracker_(p.tracker, where) {
   validate(p, where);
   cmd_.reference_d = p.start_reference_d;
   cmd_.velocity_d.setZero();
@@ -233,13 +233,22 @@ void DockingCycle::approach_step(double t, double dt, const MeasurementIn& m, bo
   }
   // y, z: the law's aim (Eqs. 7, 13, 16), rate-limited.
   const double dx = last_usable_ ? last_rel_.x() : std::numeric_limits<double>::infinity();
-  const Eigen::Vector3d live = last_usable_ ? last_drogue_ : p_eq_;
-  const Eigen::Vector3d target = law_.aim(dx, p_eq_, live).point;
-  Eigen::Vector2d d(target.y() - cmd_.reference_d.y(), target.z() - cmd_.reference_d.z());
+  const bool tracked = p_.drogue_tracker && tracker_.started();
+  const Eigen::Vector3d live = tracked ? tracker_.position(t_next) : (last_usable_ ? last_drogue_ : p_eq_);
+  const IlcLaw::Aim aim = law_.aim(dx, p_eq_, live);
+  Eigen::Vector2d d(aim.point.y() - cmd_.reference_d.y(), aim.point.z() - cmd_.reference_d.z());
   const double dmax = p_.max_lateral_speed_mps * dt;
-  if (d.norm() > dmax) d *= dmax / d.norm();
+  Eigen::Vector2d v = d / dt;
+  if (d.norm() > dmax) {
+    d *= dmax / d.norm();
+    v = d / dt;
+  } else if (tracked && aim.tracking) {
+    // On the aim: the reference moves with the tracked drogue.
+    v = Eigen::Vector2d(tracker_.velocity().y(), tracker_.velocity().z());
+    if (v.norm() > p_.max_lateral_speed_mps) v *= p_.max_lateral_speed_mps / v.norm();
+  }
   cmd_.reference_d = Eigen::Vector3d(x, cmd_.reference_d.y() + d.x(), cmd_.reference_d.z() + d.y());
-  cmd_.velocity_d = Eigen::Vector3d(vx, d.x() / dt, d.y() / dt);
+  cmd_.velocity_d = Eigen::Vector3d(vx, v.x(), v.y());
 }
 
 const Command& DockingCycle::step(double t, double dt, const MeasurementIn& m) {
@@ -255,6 +264,7 @@ const Command& DockingCycle::step(double t, double dt, const MeasurementIn& m) {
                            "dropout (%.0f so far)", t, static_cast<double>(rejected_)));
   }
   const bool usable = m.valid && finite;
+  if (usable && m.fresh) tracker_.update(m.measured_time, m.drogue_d);
   if (usable) {
     last_usable_ = true;
     last_rel_ = m.relative_d;

@@ -20,7 +20,10 @@
 //  3. APPROACH: x of the reference ramps from the standby point at closing_speed_mps
 //     (0.5-1 m/s, NASA AARD) towards p_eq.x + overrun_m, with that speed as velocity
 //     feed-forward; y, z follow the law's aim (Eq. 7 / 13 / 16), rate-limited to
-//     max_lateral_speed_mps. The terminal time T is the first crossing of Delta x = 0
+//     max_lateral_speed_mps. The live drogue of the tracking branch (Eqs. 13, 16) is the
+//     drogue tracker's estimate predicted to the command's time, and its velocity is fed
+//     forward (drogue_tracker.h; drogue_tracker = false: the last raw measurement, the
+//     velocity then being the reference's own increments). The terminal time T is the first crossing of Delta x = 0
 //     (Eq. 2) between two successive fresh valid measurements, interpolated linearly
 //     in their image times; Delta p(T) is interpolated likewise (its x is 0). Success:
 //     Delta R(T) = sqrt(dy^2 + dz^2) < R_C (Eqs. 5, 6). The law learns from Delta p(T)
@@ -49,6 +52,7 @@
 #include <string>
 #include <vector>
 
+#include "drogue_tracker.h"
 #include "ilc.h"
 
 namespace aar::guidance {
@@ -76,6 +80,8 @@ struct CycleParams {
   double standby_tolerance_m = 0.5;    // [m]
   double settle_timeout_s = 20.0;      // [s]
   Eigen::Vector3d start_reference_d = Eigen::Vector3d(-8.0, 0.0, 0.0);  // [m] initial reference
+  bool drogue_tracker = true;          // live drogue from the tracker (drogue_tracker.h); false: raw measurements
+  TrackerParams tracker{};
 };
 
 /// Throws std::invalid_argument naming `where` for out-of-range values.
@@ -159,6 +165,7 @@ class DockingCycle {
 
   CycleParams p_;
   IlcLaw law_;
+  DrogueTracker tracker_;
   Command cmd_;
   Phase phase_ = Phase::Standby;
   double phase_t0_ = 0.0;

@@ -63,7 +63,13 @@ AutopilotWeights class_weights(Maneuverability m) {
   // [y, phi, psi, crab, p, r, ail, rdr, xi_y]
   w.q_lat << b(e_pos), b(8.0 * deg), 0.0, b(1.0 * deg), b(15.0 * deg), b(4.0 * deg), 0, 0, b(i_pos);
   w.r_lat << b(3.0 * deg), b(3.0 * deg);
-  w.q_vel_lon << b(2.0 * e_vel), b(e_vel);
+  // Longitudinal velocity allowances three times the lateral one: with e_vel on x' and h'
+  // the flight-path gain came out at ~48 rad of elevator per rad of flight-path angle
+  // (25 deg of elevator per m/s of climb-rate error), so a reference velocity change (the
+  // approach's closing speed starting, a tracked drogue) drove the elevator into its
+  // position and rate limits and the throttle to 0 or 1 at once, and the loop diverged in
+  // pitch on the approach (README "Approach in turbulence").
+  w.q_vel_lon << b(6.0 * e_vel), b(3.0 * e_vel);
   w.q_vel_lat = b(e_vel);
   return w;
 }
@@ -80,9 +86,9 @@ double class_reference_bandwidth(Maneuverability m) {
 ClassFigures class_figures(Maneuverability m) {
   // Documented bounds (README table plus margins): rise, overshoot fraction, settling.
   switch (m) {
-    case Maneuverability::High: return {1.6, 0.09, 3.3, 1.5, 0.05, 2.3};
-    case Maneuverability::Medium: return {3.0, 0.02, 4.6, 3.1, 0.02, 4.7};
-    case Maneuverability::Low: return {6.7, 0.02, 10.5, 6.9, 0.02, 10.6};
+    case Maneuverability::High: return {1.65, 0.05, 2.5, 1.55, 0.05, 3.0};
+    case Maneuverability::Medium: return {3.6, 0.02, 5.2, 3.6, 0.02, 5.2};
+    case Maneuverability::Low: return {7.0, 0.02, 10.2, 7.0, 0.02, 10.2};
   }
   return {};
 }
@@ -125,6 +131,9 @@ ProbeAutopilot::ProbeAutopilot(const F16Model& m, const TrimResult& trim, const 
       u_trim_(trim.u),
       filter_(cfg.custom_reference_model ? cfg.reference_bandwidth : class_reference_bandwidth(cfg.cls),
               cfg.custom_reference_model ? cfg.reference_damping : 1.0) {
+  if (!(cfg.max_command_accel > 0.0) || !(cfg.accel_ff_bandwidth > 0.0))
+    throw std::invalid_argument("autopilot: max_command_accel and accel_ff_bandwidth must be > 0");
+  filter_.set_acceleration_limit(cfg.max_command_accel);
   Eigen::Matrix<double, kNx, kNx> A;
   Eigen::Matrix<double, kNx, 4> B;
   linearize(m, x_trim_, u_trim_, air, A, B);
@@ -192,6 +201,22 @@ ProbeAutopilot::ProbeAutopilot(const F16Model& m, const TrimResult& trim, const 
   n_ff_ = Eigen::MatrixXd::Zero(20, 3);
   for (int j = 0; j < 13; ++j) n_ff_.row(np[j]) = sol.row(j);
   for (int j = 0; j < 4; ++j) n_ff_.row(16 + j) = sol.row(13 + j);
+  // Acceleration level: a reference r(t) with velocity r' and acceleration r'' is flown by
+  // z_ff = z_trim + X1 r' + X2 r'', u_ff = u_trim + U1 r' + U2 r''; differentiating,
+  // z_ff' = X1 r'' (+ X2 r''', neglected) must equal A z_ff + B u_ff, so besides the
+  // velocity level above (A X1 + B U1 = [velocity rows]) A X2 + B U2 = X1, with the
+  // position rows of X2 zero and crab = 0 (coordinated): the same matrix M, right-hand
+  // side the state part of X1. X2 holds the angle of attack (normal load) for a vertical
+  // acceleration and the bank for a lateral one; without it every acceleration of the
+  // target is left to the feedback, whose error then lags the drogue.
+  Eigen::MatrixXd rhs2 = Eigen::MatrixXd::Zero(17, 3);
+  rhs2.topRows(16) = n_ff_.topRows(16);
+  const Eigen::MatrixXd sol2 = M.completeOrthogonalDecomposition().solve(rhs2);
+  if (!((M * sol2 - rhs2).norm() < 1e-8 * (1.0 + rhs2.norm())))
+    throw std::runtime_error("autopilot: the acceleration feed-forward of the design model has no solution");
+  n_acc_ = Eigen::MatrixXd::Zero(20, 3);
+  for (int j = 0; j < 13; ++j) n_acc_.row(np[j]) = sol2.row(j);
+  for (int j = 0; j < 4; ++j) n_acc_.row(16 + j) = sol2.row(13 + j);
 }
 
 Eigen::VectorXcd ProbeAutopilot::closed_loop_poles_lon() const {
@@ -202,13 +227,14 @@ Eigen::VectorXcd ProbeAutopilot::closed_loop_poles_lat() const {
 }
 
 Controls ProbeAutopilot::law(const StateVec& x, const Eigen::Vector3d& target_ned,
-                             const Eigen::Vector3d& target_vel_ned, const Eigen::Vector3d& xi,
-                             Eigen::Vector3d* pos_err, bool clamp_throttle) const {
+                             const Eigen::Vector3d& target_vel_ned, const Eigen::Vector3d& target_acc_ned,
+                             const Eigen::Vector3d& xi, Eigen::Vector3d* pos_err, bool clamp_throttle) const {
   const Vec16 z = design_state(x);
   // Target velocity relative to the trim velocity, design axes (N, E, up).
   const Eigen::Vector3d dv(target_vel_ned.x() - v_trim_ned_.x(), target_vel_ned.y() - v_trim_ned_.y(),
                            -(target_vel_ned.z() - v_trim_ned_.z()));
-  const Eigen::Matrix<double, 20, 1> ss = n_ff_ * dv;
+  const Eigen::Vector3d da(target_acc_ned.x(), target_acc_ned.y(), -target_acc_ned.z());
+  const Eigen::Matrix<double, 20, 1> ss = n_ff_ * dv + n_acc_ * da;
   Vec16 e = z - z_trim_ - ss.head<16>();
   e[zX] = z[zX] - target_ned.x();
   e[zY] = z[zY] - target_ned.y();
@@ -237,7 +263,8 @@ Controls ProbeAutopilot::law(const StateVec& x, const Eigen::Vector3d& target_ne
 }
 
 Controls ProbeAutopilot::command(const StateVec& x, const Eigen::Vector3d& target_ned,
-                                 const Eigen::Vector3d& target_vel_ned, double dt) {
+                                 const Eigen::Vector3d& target_vel_ned, const Eigen::Vector3d& target_acc_ned,
+                                 double dt) {
   // Command filter: starts at the probe, moving with the reference; its state at t_k
   // (position and velocity) is what the loop tracks over the step, then it is advanced
   // to t_k + dt with the reference of t_k.
@@ -246,8 +273,18 @@ Controls ProbeAutopilot::command(const StateVec& x, const Eigen::Vector3d& targe
     filter_init_ = true;
   }
   Eigen::Vector3d err;
-  const Controls u = cfg_.command_filter ? law(x, filter_.position(), filter_.velocity(), xi_, &err)
-                                         : law(x, target_ned, target_vel_ned, xi_, &err);
+  // Acceleration fed forward: the filter's (limited) acceleration through a first-order
+  // lag (accel_ff_bandwidth), so that the steps of a sampled reference (the guidance moves
+  // it once per camera frame) are not passed on as acceleration pulses.
+  if (cfg_.acceleration_feedforward && cfg_.command_filter) {
+    const double g = cfg_.accel_ff_bandwidth * dt / (1.0 + cfg_.accel_ff_bandwidth * dt);
+    acc_ff_ += g * (filter_.acceleration(target_ned, target_vel_ned) - acc_ff_);
+  }
+  const Eigen::Vector3d acc = cfg_.acceleration_feedforward
+                                  ? (cfg_.command_filter ? acc_ff_ : target_acc_ned)
+                                  : Eigen::Vector3d::Zero();
+  const Controls u = cfg_.command_filter ? law(x, filter_.position(), filter_.velocity(), acc, xi_, &err)
+                                         : law(x, target_ned, target_vel_ned, acc, xi_, &err);
   filter_.step(target_ned, target_vel_ned, dt);
   // Integrals of the (clamped) probe position errors, N, E, up.
   const double imax = cfg_.max_integral;
@@ -266,9 +303,9 @@ ClosedLoopLinearization ProbeAutopilot::linearize_closed_loop(const F16Model& pl
   // affine in xi; solve in the least squares sense (4 controls, 3 integrals) and check
   // the residual.
   auto uvec = [](const Controls& u) { return Eigen::Vector4d(u.throttle, u.el, u.ail, u.rdr); };
-  const Eigen::Vector4d u0 = uvec(law(xc, ref0, vg, Eigen::Vector3d::Zero(), nullptr, false));
+  const Eigen::Vector4d u0 = uvec(law(xc, ref0, vg, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), nullptr, false));
   Eigen::Matrix<double, 4, 3> G;
-  for (int j = 0; j < 3; ++j) G.col(j) = uvec(law(xc, ref0, vg, Eigen::Vector3d::Unit(j), nullptr, false)) - u0;
+  for (int j = 0; j < 3; ++j) G.col(j) = uvec(law(xc, ref0, vg, Eigen::Vector3d::Zero(), Eigen::Vector3d::Unit(j), nullptr, false)) - u0;
   ClosedLoopLinearization out;
   out.xi = G.colPivHouseholderQr().solve(uvec(uc) - u0);
   out.control_residual = (G * out.xi + u0 - uvec(uc)).cwiseAbs().maxCoeff();
@@ -279,7 +316,7 @@ ClosedLoopLinearization ProbeAutopilot::linearize_closed_loop(const F16Model& pl
     const StateVec x = s.head<kNx>();
     const Eigen::Vector3d xi = s.tail<3>();
     Eigen::Vector3d err;
-    const Controls u = law(x, ref0, vg, xi, &err);
+    const Controls u = law(x, ref0, vg, Eigen::Vector3d::Zero(), xi, &err);
     Eigen::VectorXd d(n);
     d.head<kNx>() = plant.derivative(x, u, air, wind);
     d.tail<3>() = err;

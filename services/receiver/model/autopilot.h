@@ -76,6 +76,9 @@ struct AutopilotConfig {
   double reference_bandwidth = 1.0;            // [rad/s] command filter natural frequency
   double reference_damping = 1.0;              // [-] command filter damping ratio
   bool euler_rate_feedback = true;             // feed back Euler-angle rates (see .cpp)
+  bool acceleration_feedforward = true;        // feed the tracked target's acceleration forward (see .cpp)
+  double max_command_accel = 2.0;              // [m/s^2] per axis, limit of the command filter's acceleration
+  double accel_ff_bandwidth = 10.0;            // [rad/s] lag of the acceleration fed forward
   bool command_filter = true;                  // false: the loop tracks the raw target (tests: inner-loop steps)
 };
 
@@ -97,15 +100,22 @@ class ProbeAutopilot {
 
   /// Surface and throttle commands at state x (time t_k) for the NED probe target and
   /// its velocity: advances the command filter and the integrators by dt.
+  /// target_acc_ned is used only without the command filter (command_filter = false);
+  /// with it, the filter's own acceleration is fed forward.
   Controls command(const StateVec& x, const Eigen::Vector3d& target_ned,
-                   const Eigen::Vector3d& target_vel_ned, double dt);
+                   const Eigen::Vector3d& target_vel_ned, const Eigen::Vector3d& target_acc_ned, double dt);
+  Controls command(const StateVec& x, const Eigen::Vector3d& target_ned,
+                   const Eigen::Vector3d& target_vel_ned, double dt) {
+    return command(x, target_ned, target_vel_ned, Eigen::Vector3d::Zero(), dt);
+  }
 
   /// The control law alone (no filter, no integration): commands at state x for the
   /// tracked (filtered) target and its velocity and integrals xi; the clamped position
   /// errors (N, E, up) the integrals would integrate, if pos_err is given. The throttle
   /// is clamped to 0..1 unless clamp_throttle is false.
   Controls law(const StateVec& x, const Eigen::Vector3d& target_ned, const Eigen::Vector3d& target_vel_ned,
-               const Eigen::Vector3d& xi, Eigen::Vector3d* pos_err, bool clamp_throttle = true) const;
+               const Eigen::Vector3d& target_acc_ned, const Eigen::Vector3d& xi, Eigen::Vector3d* pos_err,
+               bool clamp_throttle = true) const;
 
   /// Closed-loop linearization at a steady condition of `plant` (which may differ from
   /// the design model: another mass, speed): sim state xc with controls uc, flown in the
@@ -143,7 +153,9 @@ class ProbeAutopilot {
   Eigen::MatrixXd a_lon_, b_lon_, a_lat_, b_lat_;  // augmented designs
   Eigen::MatrixXd k_lon_, k_lat_;                  // 2x10, 2x9
   Eigen::MatrixXd n_ff_;                           // 20x3: [dz (16); du (4)] per unit velocity
+  Eigen::MatrixXd n_acc_;                          // 20x3: [dz (16); du (4)] per unit acceleration
   Eigen::Vector3d xi_ = Eigen::Vector3d::Zero();   // integrals of N, E, up errors [m s]
+  Eigen::Vector3d acc_ff_ = Eigen::Vector3d::Zero();  // acceleration fed forward (lagged) [m/s^2]
   SecondOrderReference filter_;                    // command filter
   bool filter_init_ = false;
 };

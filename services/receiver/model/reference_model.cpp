@@ -17,7 +17,7 @@ void SecondOrderReference::step(const Eigen::Vector3d& r, const Eigen::Vector3d&
   Eigen::Vector3d e = s_ - r, ed = sd_ - rd;
   const int nsub = std::max(1, static_cast<int>(std::ceil(dt * w_ / 0.05)));
   const double h = dt / nsub;
-  auto f = [&](const Eigen::Vector3d& x, const Eigen::Vector3d& xd) { return Eigen::Vector3d(-w2 * x - c * xd); };
+  auto f = [&](const Eigen::Vector3d& x, const Eigen::Vector3d& xd) { return limit(Eigen::Vector3d(-w2 * x - c * xd)); };
   for (int i = 0; i < nsub; ++i) {
     const Eigen::Vector3d k1e = ed, k1v = f(e, ed);
     const Eigen::Vector3d k2e = ed + 0.5 * h * k1v, k2v = f(e + 0.5 * h * k1e, k2e);
