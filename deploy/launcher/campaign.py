@@ -306,9 +306,10 @@ def count_cell(runs, count_from, min_counted=0):
     last completed one, up to attempts_requested) count as failures
     (attempts_lost_to_departure). A run without a departure that ended before all its
     attempts: those are attempts_not_reached, not counted."""
-    n = k = aborted = not_reached = lost = runs_ok = runs_failed = 0
+    n = k = aborted = not_reached = lost = runs_ok = runs_failed = after_strike = 0
     per_attempt = {}
     departures = []
+    strikes = []
     for r in runs:
         if not r.get("summary") or r.get("exit_code") != 0:
             runs_failed += 1
@@ -316,10 +317,20 @@ def count_cell(runs, count_from, min_counted=0):
         runs_ok += 1
         summ = r["summary"]
         atts = summ.get("attempts") or []
+        strike = summ.get("hose_strike")
+        t_strike = strike["t_s"] if strike else float("inf")
+        if strike:
+            strikes.append({"seed": r.get("seed"), "t_s": strike["t_s"], "node": strike.get("node"),
+                            "min_distance_m": strike.get("min_distance_m")})
         for a in atts:
             per_attempt.setdefault(a["index"], []).append(a["radial_error_m"])
             if a["index"] >= count_from:
                 n += 1
+                # After a hose strike the run is not physical (the hose model has no contact
+                # with the airframe): what follows counts as a failure.
+                if a.get("terminal_time_s", 0.0) > t_strike:
+                    after_strike += 1
+                    continue
                 k += bool(a["success"]) and not a["aborted"]
                 aborted += bool(a["aborted"])
         last = max([a["index"] for a in atts], default=0)
@@ -338,6 +349,8 @@ def count_cell(runs, count_from, min_counted=0):
             "success_rate": (k / n) if n else None, "ci95": [lo, hi], "runs_completed": runs_ok,
             "runs_failed": runs_failed, "attempts_not_reached": not_reached,
             "departures": len(departures), "attempts_lost_to_departure": lost, "departed_runs": departures,
+            "hose_strikes": len(strikes), "attempts_after_strike_counted_as_failures": after_strike,
+            "strike_runs": strikes,
             "short": n < int(min_counted)}
     return cell, per_attempt
 
@@ -524,6 +537,8 @@ def format_table(c, cells):
             if cell.get("departures"):
                 mark = "D" if mark == " " else mark
                 deps = True
+            if cell.get("hose_strikes"):
+                mark = "H" if mark == " " else mark
             if cell["attempts_counted"]:
                 row.append(f"{100 * cell['success_rate']:5.1f}% [{100 * cell['ci95'][0]:3.0f}-"
                            f"{100 * cell['ci95'][1]:3.0f}] n={cell['attempts_counted']:<3}{mark}")
@@ -540,6 +555,15 @@ def format_table(c, cells):
                 lines.append(f"  strategy {cell['strategy']}, {cell['turbulence']}: {cell['departures']} run(s) "
                              f"departed (t = {times} s), {cell['attempts_lost_to_departure']} counted attempt(s) "
                              f"lost")
+    if any(cell.get("hose_strikes") for cell in cells):
+        lines.append("hose strikes (the receiver's forebody within tanker.hose_clearance_m of the hose; the "
+                     "attempts after it count as failures):")
+        for cell in cells:
+            if cell.get("hose_strikes"):
+                times = ", ".join(f"{d['t_s']:.0f}" for d in cell["strike_runs"])
+                lines.append(f"  strategy {cell['strategy']}, {cell['turbulence']}: {cell['hose_strikes']} run(s) "
+                             f"(t = {times} s), {cell['attempts_after_strike_counted_as_failures']} counted "
+                             f"attempt(s) after it")
     return "\n".join(lines)
 
 

@@ -72,10 +72,25 @@ def refusal_lines(summary):
     return lines
 
 
+def hose_strikes(run_dir):
+    """{receiver id: the tanker's hose_strike entry} from tanker_summary.json (drogues[] with a
+    receiver and a strike); {} when the file is missing."""
+    try:
+        t = json.loads((Path(run_dir) / "tanker_summary.json").read_text())
+    except (OSError, ValueError):
+        return {}
+    out = {}
+    for d in t.get("drogues", []):
+        if d.get("hose_strike") and d.get("receiver_id"):
+            out[int(d["receiver_id"])] = dict(d["hose_strike"], drogue=d.get("id"))
+    return out
+
+
 def write_summary(run_dir, info, master_summary, codes, failure, teardown=None):
     run_dir = Path(run_dir)
     sc = _scenario_values(run_dir)
     events = federation.read_events(run_dir)
+    strikes = hose_strikes(run_dir)
     receivers = []
     for r in (sc.get("receivers") or [{"id": rid} for rid in info.get("receivers", [])]):
         rid = int(r["id"])
@@ -96,7 +111,7 @@ def write_summary(run_dir, info, master_summary, codes, failure, teardown=None):
         receivers.append({"id": rid, "strategy": g.get("strategy"), "model": r.get("model"),
                           "maneuverability": r.get("maneuverability"),
                           "initial_value": g.get("initial_value"), "attempts": atts,
-                          "departed": departed_entry(departure)})
+                          "departed": departed_entry(departure), "hose_strike": strikes.get(rid)})
     first = receivers[0] if receivers else {"strategy": None, "attempts": [], "departed": None}
     refusals, conflicts = read_refusals(run_dir)
     turb = ((sc.get("atmosphere") or {}).get("turbulence") or {}).get("level")
@@ -107,6 +122,7 @@ def write_summary(run_dir, info, master_summary, codes, failure, teardown=None):
         "turbulence": turb,
         "attempts": first["attempts"],
         "departed": first.get("departed"),
+        "hose_strike": first.get("hose_strike"),
         "receivers": receivers,
         "run": master_summary,
         "exit_codes": codes,
@@ -142,6 +158,11 @@ def attempts_table(summary):
         if d:
             lines.append(f"  DEPARTED at t = {d['t_s']:.2f} s, after {d.get('attempts_completed')} completed "
                          f"attempt(s): {d['reason']}; no attempt after that")
+        h = r.get("hose_strike")
+        if h:
+            lines.append(f"  HOSE STRIKE at t = {h['t_s']:.2f} s: the forebody came {h['min_distance_m']:.2f} m from "
+                         f"hose node {h['node']} of drogue {h.get('drogue')} (clearance {h['clearance_m']} m); "
+                         f"the hose model has no contact with the airframe: what follows is not physical")
     return "\n".join(lines)
 
 

@@ -197,12 +197,25 @@ void TankerNode::step(NodeContext& ctx, const StepInfo& s) {
           d.receiver_lost = false;
         }
         const Vector3d fb_T = fb - p_tanker;
+        // Hose strike: the forebody point within the clearance of a hose node. The hose
+        // model has no contact with the airframe, so what follows is not physical; the
+        // strike is an outcome of the run (tanker_summary.json, summary.json), like a
+        // departure, and the run goes on.
         for (int i = 1; i <= n; ++i) {
           const double dist = (p_before[i] - fb_T).norm();
           if (dist < clearance_) {
-            throw InputError(where + ": receiver inside the hose of drogue " + std::to_string(d.id) +
-                             ": its forebody point " + fmt3(fb) + " (NED) is " + std::to_string(dist) +
-                             " m from hose node " + std::to_string(i) + " (< tanker.hose_clearance_m)");
+            if (d.strike.steps == 0) {
+              d.strike.t_first = s.t;
+              d.strike.node = i;
+              d.strike.min_dist = dist;
+              ctx.log().warn("drogue {}: HOSE STRIKE at t = {:.2f} s: {}: the receiver's forebody point {} (NED) is "
+                             "{:.3f} m from hose node {} (< tanker.hose_clearance_m = {} m); recorded as an "
+                             "outcome (tanker_summary.json), the run goes on",
+                             d.id, s.t, where, fmt3(fb), dist, i, clearance_);
+            }
+            d.strike.min_dist = std::min(d.strike.min_dist, dist);
+            ++d.strike.steps;
+            break;
           }
         }
         const Vector3d tip_T = tip - p_tanker;
@@ -287,6 +300,13 @@ void TankerNode::finish(NodeContext& ctx, bool completed) {
     const auto st = d.model->stats();
     e["captures"] = d.contact.captures();
     e["passes"] = d.contact.passes();
+    if (d.strike.steps > 0) {
+      e["hose_strike"] = {{"t_s", d.strike.t_first}, {"node", d.strike.node},
+                          {"min_distance_m", d.strike.min_dist}, {"steps", d.strike.steps},
+                          {"clearance_m", clearance_}};
+    } else {
+      e["hose_strike"] = nullptr;
+    }
     e["cvode_steps"] = st.steps;
     e["rhs_evaluations"] = st.rhs_evals;
     e["cvode_err_test_fails"] = st.err_test_fails;

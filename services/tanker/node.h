@@ -17,7 +17,8 @@
 // wave, no contact, no clearance check from it (logged once), the run goes on.
 // Refused inputs (aar::InputError): non-finite or absurd wind (tanker.max_wind_mps),
 // a receiver forebody within tanker.hose_clearance_m of a
-// hose node ("inside the hose"). A non-finite model state stops the run as well.
+// hose node ("inside the hose") is recorded as a hose strike (tanker_summary.json) and the run
+// goes on. A non-finite model state stops the run.
 #include <Eigen/Core>
 
 #include <memory>
@@ -48,6 +49,14 @@ class TankerNode : public Node {
     Eigen::Vector3d last_bow_T = Eigen::Vector3d::Zero();
     ContactTracker contact;
     bool receiver_lost = false;
+    // Hose strike (an outcome, not a failure: README "Hose strike"): the receiver's
+    // forebody point came within tanker.hose_clearance_m of a hose node.
+    struct Strike {
+      long steps = 0;        // steps with the forebody inside the clearance
+      double t_first = 0.0;  // [s]
+      int node = 0;          // node of the first strike
+      double min_dist = 0.0; // [m] closest approach over all strikes
+    } strike;
   };
   Input<msg::WindSample>* wind_in_ = nullptr;
   Input<msg::ReceiverState>* receiver_in_ = nullptr;

@@ -171,6 +171,26 @@ TEST(TankerFederation, ALostReceiverIsToleratedWithoutBowWave) {
   cleanup(r);
 }
 
+TEST(TankerFederation, AHoseStrikeIsRecordedAsAnOutcomeAndTheRunGoesOn) {
+  // GIVEN a receiver whose forebody is put onto a hose node from step 50
+  const FedRun r = run_federation("inside_hose", 153, 3.0);
+  const std::string text = all_text(r);
+  // THEN the run completes, the tanker says HOSE STRIKE once and records it in its summary
+  EXPECT_EQ(r.tanker, 0) << text;
+  EXPECT_EQ(r.master, 0) << text;
+  auto res = read_result(r.dir / "feeder_result.txt");
+  EXPECT_EQ(res["finite"], 1);
+  EXPECT_GT(res["steps"], 250);
+  const std::string log = read_file(r.dir / "tanker.log");
+  const auto first = log.find("HOSE STRIKE");
+  EXPECT_NE(first, std::string::npos) << log;
+  EXPECT_EQ(log.find("HOSE STRIKE", first + 1), std::string::npos) << "logged more than once:\n" << log;
+  const std::string summary = read_file(r.dir / "tanker_summary.json");
+  EXPECT_NE(summary.find("\"hose_strike\": {"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("\"min_distance_m\""), std::string::npos) << summary;
+  cleanup(r);
+}
+
 class TankerFederationFault : public ::testing::TestWithParam<std::tuple<std::string, int, std::string>> {};
 
 TEST_P(TankerFederationFault, StopsTheRunWithAClearError) {
@@ -190,6 +210,5 @@ TEST_P(TankerFederationFault, StopsTheRunWithAClearError) {
 INSTANTIATE_TEST_SUITE_P(
     BadInputs, TankerFederationFault,
     ::testing::Values(std::make_tuple("nan_wind", 151, "not finite"),
-                      std::make_tuple("huge_wind", 152, "faster than tanker.max_wind_mps"),
-                      std::make_tuple("inside_hose", 153, "inside the hose")),
+                      std::make_tuple("huge_wind", 152, "faster than tanker.max_wind_mps")),
     [](const auto& info) { return std::get<0>(info.param); });
