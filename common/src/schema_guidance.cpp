@@ -34,7 +34,7 @@ std::vector<Param> guidance_section() {
       {"receivers[].guidance.retreat_speed_mps", T::Float, "1", 0.05, 10, "m/s", "speed of the reference back to standby after T"},
       {"receivers[].guidance.max_lateral_speed_mps", T::Float, "2", 0.01, 20, "m/s",
        "rate limit of the y, z reference during the approach"},
-      {"receivers[].guidance.drogue_tracker", T::Bool, "true", 0, 0, "",
+      {"receivers[].guidance.drogue_tracker", T::Bool, "false", 0, 0, "",
        "live drogue of Strategies 2, 3 from an alpha-beta tracker predicted to the command time, its velocity "
        "fed forward (false: the last raw measurement)"},
       {"receivers[].guidance.tracker_sigma_a_mps2", T::Float, "1", 0.001, 100, "m/s^2",

@@ -1,5 +1,6 @@
 # The paper's Table 2 with the paper's receiver: the nonlinear F-16 (Stevens & Lewis data,
-# PI-LQR probe autopilot, high maneuverability) instead of the reduced model; otherwise the
+# PI-LQR probe autopilot, high maneuverability, with the guidance's drogue tracker on, as in
+# the default scenario) instead of the reduced model; otherwise the
 # design of table2.yaml: Strategies 1, 2, 3 under small, light and moderate turbulence,
 # 2 seeds x 53 attempts per cell, attempts 4..53 counted = 100 counted attempts per cell.
 # A receiver that departs from its envelope (summary.json "departed") flies no further
@@ -16,4 +17,4 @@ tail_s: 80
 count_from_attempt: 4
 min_counted_attempts: 100
 mode: in-process
-set: {"receivers[0].model": f16}
+set: {"receivers[0].model": f16, "receivers[0].guidance.drogue_tracker": true}

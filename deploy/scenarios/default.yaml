@@ -21,4 +21,4 @@ receivers:
     drogue: 1
     model: f16
     maneuverability: high
-    guidance: {strategy: 2, attempts: 5, initial_value: false, kp: [0.5, 0.5, 0.5]}
+    guidance: {strategy: 2, attempts: 5, initial_value: false, kp: [0.5, 0.5, 0.5], drogue_tracker: true}

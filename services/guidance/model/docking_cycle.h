@@ -80,7 +80,7 @@ struct CycleParams {
   double standby_tolerance_m = 0.5;    // [m]
   double settle_timeout_s = 20.0;      // [s]
   Eigen::Vector3d start_reference_d = Eigen::Vector3d(-8.0, 0.0, 0.0);  // [m] initial reference
-  bool drogue_tracker = true;          // live drogue from the tracker (drogue_tracker.h); false: raw measurements
+  bool drogue_tracker = false;         // live drogue from the tracker (drogue_tracker.h); false: raw measurements
   TrackerParams tracker{};
 };
 
