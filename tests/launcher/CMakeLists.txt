@@ -23,12 +23,15 @@ if(TARGET aar_scenario AND TARGET aar_time_master AND TARGET aar_test_participan
   set(_aar_launcher_env "AAR_LOCK_DIR=${CMAKE_BINARY_DIR}/test-domain-locks;AAR_DOMAIN_RANGE=94-99")
   add_test(NAME Launcher.Teardown
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_teardown.py ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
-  set_tests_properties(Launcher.Teardown PROPERTIES TIMEOUT 600 LABELS launcher ENVIRONMENT "${_aar_launcher_env}")
+  # RESOURCE_LOCK: the two tests share the domain range; RunsNeverCollide needs a domain
+  # of it free of other runs' locks (its foreign-participant check), so they never overlap.
+  set_tests_properties(Launcher.Teardown PROPERTIES TIMEOUT 600 LABELS launcher ENVIRONMENT "${_aar_launcher_env}"
+    RESOURCE_LOCK aar_launcher_domains)
   if(TARGET aar_atmosphere AND TARGET aar_tanker AND TARGET aar_receiver_exe AND TARGET aar_sensor
      AND TARGET aar_guidance)
     add_test(NAME Launcher.RunsNeverCollide
       COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_domains.py ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
     set_tests_properties(Launcher.RunsNeverCollide PROPERTIES TIMEOUT 900 LABELS launcher
-      ENVIRONMENT "${_aar_launcher_env}")
+      ENVIRONMENT "${_aar_launcher_env}" RESOURCE_LOCK aar_launcher_domains)
   endif()
 endif()

@@ -212,10 +212,11 @@ TEST(Security, AStalledHandshakeIsRenewedByReCreatingTheParticipantAndTheRunComp
       << b;
   const std::string auth = read_file(dir.path() / "run" / "counter-b_auth.json");
   EXPECT_NE(auth.find("\"recreations\":1"), std::string::npos) << auth;
-  for (const char* n : {"counter-a", "counter-c"})
-    EXPECT_NE(read_file(dir.path() / "run" / (std::string(n) + "_auth.json")).find("\"recreations\":0"),
-              std::string::npos)
-        << n;
+  // counter-a renews only for peers of a lower index (the master): never for counter-b.
+  // counter-c may renew too (counter-b, of a lower index, stalls its handshake as well
+  // until counter-b re-creates): either is the protocol, so it is not asserted.
+  EXPECT_NE(read_file(dir.path() / "run" / "counter-a_auth.json").find("\"recreations\":0"), std::string::npos)
+      << read_file(dir.path() / "run" / "counter-a_auth.json");
   std::printf("re-created: %s", auth.c_str());
 }
 
