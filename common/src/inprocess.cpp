@@ -9,6 +9,8 @@
 // stamp), so the order does not matter.
 #include <chrono>
 #include <cstdio>
+#include <limits>
+#include <thread>
 #include <iostream>
 
 #include "aar/cli.h"
@@ -89,6 +91,12 @@ class InProcessComposition {
     cfg.join_timeout_s = cfg.deadline_s = cfg.regrant_s = 1.0;  // time stands still: never reached
     cfg.origin = sc_.origin();
     cfg.domain = sc_.domain();
+    // Paced (run.pace > 0, aar/pacing.h): the master core sees the real clock, so that it
+    // releases each grant at its due time; deadlines and re-grants stay off (nothing is
+    // lost, and every step is taken synchronously).
+    cfg.pace = sc_.get<double>("run.pace");
+    const bool paced = cfg.pace > 0;
+    if (paced) cfg.join_timeout_s = cfg.deadline_s = cfg.regrant_s = std::numeric_limits<double>::infinity();
     std::vector<RosterEntry> roster;
     for (auto& m : members_) roster.push_back(m.entry);
     lockstep::Master master(cfg, roster);
@@ -121,23 +129,54 @@ class InProcessComposition {
     t0_ = t0;
     const double progress_every = sc_.get<double>("run.progress_interval_s");
     auto last_progress = t0;
+    auto since = [&t0](Clock::time_point t) { return std::chrono::duration<double>(t - t0).count(); };
+    bool granted = false;
+    if (paced)
+      log->info("paced: simulated time at {} x wall time (run.pace), {:.3f} s of wall per step", cfg.pace,
+                sc_.dt() / cfg.pace);
+    uint64_t overruns_said = 0;
     while (true) {
-      auto a = master.advance(0.0);
+      auto a = master.advance(paced ? since(Clock::now()) : 0.0);
       if (a.kind == lockstep::Master::Action::abort) return fail(nullptr, a.reason);
-      if (a.kind == lockstep::Master::Action::publish && a.tick.state() == msg::RUN_STEP && !a.progressed &&
-          !a.regrant)
-        step_times_.start(std::chrono::duration<double>(Clock::now() - t0).count());  // the first grant
+      if (a.kind == lockstep::Master::Action::publish && a.tick.state() == msg::RUN_STEP && !granted) {
+        granted = true;
+        step_times_.start(since(Clock::now()));  // the first grant
+      }
+      const auto& pacer = master.pacer();
+      if (pacer.overruns() > overruns_said) {
+        if (overruns_said == 0)
+          log->warn("pace {} not met: step {} became grantable {:.1f} ms after its due time; the run goes on as "
+                    "fast as it can and counts the late steps (summary.json run.pace)",
+                    pacer.pace(), pacer.first_late_step(), pacer.first_late_s() * 1e3);
+        overruns_said = pacer.overruns();
+      }
       if (a.progressed) {
         done_ = static_cast<uint32_t>(master.done());
         const auto now = Clock::now();
-        step_times_.progressed(done_, std::chrono::duration<double>(now - t0).count());
-        if (std::chrono::duration<double>(now - last_progress).count() >= progress_every) {
+        step_times_.progressed(done_, since(now));
+        if (since(now) - since(last_progress) >= progress_every) {
           last_progress = now;
-          record_.progress(done_, sc_.end_step(), sc_.dt(), std::chrono::duration<double>(now - t0).count());
+          record_.progress(done_, sc_.end_step(), sc_.dt(), since(now), pace_status(pacer, done_, since(now)));
         }
       }
-      if (a.kind == lockstep::Master::Action::stop) break;
-      if (a.kind == lockstep::Master::Action::wait) return fail(stalled(), missing_inputs(stalled()));
+      if (a.kind == lockstep::Master::Action::stop) {
+        if (paced)
+          log->info("pace: requested {}, achieved {:.4f} (first grant to STOP), {} step(s) granted late, worst "
+                    "lateness {:.1f} ms",
+                    pacer.pace(), pacer.achieved(sc_.end_step(), since(Clock::now())), pacer.overruns(),
+                    pacer.worst_late_s() * 1e3);
+        break;
+      }
+      if (a.kind == lockstep::Master::Action::wait) {
+        const double wake = master.wake_s();
+        if (paced && wake < std::numeric_limits<double>::infinity()) {
+          // Absolute deadline on the steady clock: no drift from late wake-ups.
+          std::this_thread::sleep_until(t0 + std::chrono::duration_cast<Clock::duration>(
+                                                  std::chrono::duration<double>(wake)));
+          continue;
+        }
+        return fail(stalled(), missing_inputs(stalled()));
+      }
       // Deliver the grant, then take the granted step of every node in roster order.
       for (size_t i = 0; i < members_.size(); ++i) {
         Member& m = members_[i];
@@ -275,6 +314,9 @@ class InProcessComposition {
       r.max_lead_steps = master_->max_lead();
     }
     r.set_step_times(step_times_);
+    if (master_)
+      r.pace = pace_status(master_->pacer(), done_,
+                           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count());
     for (auto& m : members_) r.step_function_us.emplace_back(m.entry.name, m.step_s / std::max<uint32_t>(done_, 1) * 1e6);
     record_.result(r);
   }

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <climits>
+#include <limits>
 #include <cstdio>
 
 #include <nlohmann/json.hpp>
@@ -379,7 +380,8 @@ std::optional<msg::StepDone> Participant::stepped(uint32_t k, double wall_s) {
 
 // ---- Master -----------------------------------------------------------------------
 
-Master::Master(Config cfg, const std::vector<RosterEntry>& roster) : cfg_(std::move(cfg)) {
+Master::Master(Config cfg, const std::vector<RosterEntry>& roster)
+    : cfg_(std::move(cfg)), pacer_(cfg_.pace, cfg_.dt) {
   for (const auto& e : roster) {
     Peer p;
     p.entry = e;
@@ -547,7 +549,9 @@ Master::Action Master::publish(msg::RunState state, uint32_t step, double now_s,
 
 Master::Action Master::grant(double now_s) {
   current_step_ = static_cast<uint32_t>(done_);
-  window_end_ = static_cast<uint32_t>(std::min<int64_t>(done_ + cfg_.window - 1, static_cast<int64_t>(cfg_.end_step) - 1));
+  int64_t hi = std::min<int64_t>(done_ + cfg_.window - 1, static_cast<int64_t>(cfg_.end_step) - 1);
+  if (pacer_.on()) hi = std::max<int64_t>(done_, std::min(hi, pacer_.due_step(now_s)));  // only steps due
+  window_end_ = static_cast<uint32_t>(hi);
   max_stamp_ = static_cast<int64_t>(window_end_) + 1;
   return publish(msg::RUN_STEP, current_step_, now_s, false, window_end_);
 }
@@ -600,6 +604,7 @@ Master::Action Master::advance(double now_s) {
           a.tick = tick(msg::RUN_STOP, 0, "");
           return a;
         }
+        if (pacer_.on()) pacer_.start(now_s);  // the schedule starts at the first grant
         return grant(now_s);
       }
       if (now_s - t_init_ > cfg_.deadline_s)
@@ -612,6 +617,7 @@ Master::Action Master::advance(double now_s) {
     case Phase::stepping: {
       const int64_t m = min_done();
       for (const auto& [i, p] : peers_) max_lead_ = std::max(max_lead_, p.done_step - m);
+      if (pacer_.on()) return advance_paced(now_s, m);
       if (m > done_) {
         done_ = m;
         t_progress_ = now_s;
@@ -639,6 +645,58 @@ Master::Action Master::advance(double now_s) {
     default:
       return {};
   }
+}
+
+// Paced stepping (aar/pacing.h): a grant goes out when its step is due and the window
+// allows it; STOP when every step is done and t = end_step dt is due. While every granted
+// step is done and the next one is not yet due, nothing is outstanding: no deadline and
+// no re-grant runs (the deadline counts from the grant that made a step outstanding).
+Master::Action Master::advance_paced(double now_s, int64_t m) {
+  const auto end = static_cast<int64_t>(cfg_.end_step);
+  const int64_t w = cfg_.window;
+  Action a;
+  if (m > done_) {
+    pacer_.grantable(std::min(done_ + w - 1, end - 1), std::min(m + w - 1, end - 1), now_s);
+    if (m >= end) pacer_.grantable(end - 1, end, now_s);  // STOP
+    done_ = m;
+    a.progressed = true;
+  }
+  if (done_ >= end) {
+    if (now_s < pacer_.due_s(end)) return a;  // wait for t = end_step dt
+    phase_ = Phase::stopped;
+    a.kind = Action::stop;
+    a.tick = tick(msg::RUN_STOP, cfg_.end_step, "");
+    return a;
+  }
+  const bool outstanding = done_ <= static_cast<int64_t>(window_end_);
+  const int64_t hi = std::min({done_ + w - 1, end - 1, pacer_.due_step(now_s)});
+  if (hi > static_cast<int64_t>(window_end_)) {
+    if (!outstanding || a.progressed) t_progress_ = now_s;
+    Action g = grant(now_s);
+    g.progressed = a.progressed;
+    return g;
+  }
+  if (a.progressed) t_progress_ = now_s;
+  if (!outstanding) return a;
+  if (now_s - t_progress_ > cfg_.deadline_s)
+    return abort("step " + std::to_string(done_) + " missed its deadline of " + std::to_string(cfg_.deadline_s) +
+                 " s: no answer from " + late(done_ + 1) +
+                 " (hung, or waiting for an input that never came; see its log)");
+  if (now_s - last_publish_ > cfg_.regrant_s) {
+    Action r = publish(msg::RUN_STEP, current_step_, now_s, true, window_end_);
+    r.progressed = a.progressed;
+    return r;
+  }
+  return a;
+}
+
+double Master::wake_s() const {
+  if (!pacer_.on() || phase_ != Phase::stepping) return std::numeric_limits<double>::infinity();
+  const auto end = static_cast<int64_t>(cfg_.end_step);
+  if (done_ >= end) return pacer_.due_s(end);
+  const int64_t next = static_cast<int64_t>(window_end_) + 1;
+  if (next <= std::min(done_ + cfg_.window - 1, end - 1)) return pacer_.due_s(next);
+  return std::numeric_limits<double>::infinity();  // waiting for the participants
 }
 
 }  // namespace lockstep

@@ -11,6 +11,12 @@ namespace aar {
 
 namespace {
 double per_s(double n, double wall_s) { return wall_s > 0 ? n / wall_s : 0.0; }
+
+nlohmann::json pace_json(const PaceStatus& p) {
+  if (p.requested <= 0) return nullptr;
+  return {{"requested", p.requested}, {"achieved", p.achieved}, {"overruns", p.overruns},
+          {"worst_lateness_s", p.worst_late_s}, {"first_late_step", p.first_late_step}};
+}
 }  // namespace
 
 void StepTimes::start(double t_s) {
@@ -75,7 +81,7 @@ void RunRecord::write_line(const std::string& line) {
   std::fflush(f_);
 }
 
-void RunRecord::progress(uint32_t step, uint32_t end_step, double dt, double wall_s) {
+void RunRecord::progress(uint32_t step, uint32_t end_step, double dt, double wall_s, const PaceStatus& pace) {
   if (!f_) return;
   nlohmann::json j;
   j["type"] = "progress";
@@ -87,6 +93,7 @@ void RunRecord::progress(uint32_t step, uint32_t end_step, double dt, double wal
   j["wall_s"] = wall_s;
   j["steps_per_s"] = per_s(step, wall_s);
   j["rtf"] = per_s(step * dt, wall_s);
+  j["pace"] = pace_json(pace);
   write_line(j.dump());
 }
 
@@ -116,6 +123,7 @@ void RunRecord::result(const Result& r) {
     j["step_time_us"] = nullptr;
   j["step_function_us"] = nlohmann::json::object();
   for (const auto& [name, us] : r.step_function_us) j["step_function_us"][name] = std::isfinite(us) ? us : 0.0;
+  j["pace"] = pace_json(r.pace);
   write_line(j.dump());
 }
 

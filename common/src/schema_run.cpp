@@ -18,6 +18,9 @@ std::vector<Param> run_section() {
       {"run.window_steps", T::Int, "1", 1, 16, "",
        "steps a participant may run ahead of the slowest one (1: strict lockstep); results are the same "
        "bits for every value (PROTOCOL.md, window mode)"},
+      {"run.pace", T::Float, "0", 0.0, 1e6, "",
+       "real-time pacing: 0 as fast as possible; X > 0 simulated time runs at X times wall time (the time "
+       "master releases each grant at its due time; results are the same bits; summary.json run.pace)"},
       {"run.progress_interval_s", T::Float, "1", 0.05, 3600, "s", "wall time between progress lines of the master"},
       {"run.qos_profile", T::String, "local", 0, 0, "",
        "QoS/transport profile file deploy/qos/<name>.xml (local: shared memory + UDP; udp: UDP only; "

@@ -43,12 +43,19 @@ def scenario_sets_domain(path):
 def set_effective_domain(eff, domain):
     """Writes the domain the run uses into its effective scenario (<run_dir>/scenario.yaml:
     what third-party participants and replays read), keeping the file's text otherwise."""
+    set_effective_run_key(eff, "domain", domain)
+
+
+def set_effective_run_key(eff, key, value):
+    """Writes run.<key> = value (a number) into the effective scenario, keeping the file's
+    text otherwise (--domain, --pace)."""
     text = Path(eff).read_text()
     lines = text.split("\n")
     in_run = False
+    num = r"-?[0-9][0-9.eE+-]*"
     for i, line in enumerate(lines):
-        if re.match(r"^run:\s*\{.*\}\s*$", line) and re.search(r"[{,]\s*domain:\s*\d+", line):
-            lines[i] = re.sub(r"([{,]\s*domain:\s*)\d+", lambda m: f"{m.group(1)}{domain}", line, count=1)
+        if re.match(r"^run:\s*\{.*\}\s*$", line) and re.search(r"[{,]\s*" + key + r":\s*" + num, line):
+            lines[i] = re.sub(r"([{,]\s*" + key + r":\s*)" + num, lambda m: f"{m.group(1)}{value}", line, count=1)
             Path(eff).write_text("\n".join(lines))
             return
         if re.match(r"^run:\s*$", line):
@@ -56,13 +63,13 @@ def set_effective_domain(eff, domain):
             continue
         if in_run and re.match(r"^\S", line):
             break
-        m = re.match(r"^(\s+domain:\s*)(\d+)(.*)$", line) if in_run else None
+        m = re.match(r"^(\s+" + key + r":\s*)(" + num + r")(.*)$", line) if in_run else None
         if m:
-            lines[i] = f"{m.group(1)}{domain}{m.group(3)}"
+            lines[i] = f"{m.group(1)}{value}{m.group(3)}"
             Path(eff).write_text("\n".join(lines))
             return
     doc = yaml.safe_load(text)  # another layout: rewrite it
-    doc.setdefault("run", {})["domain"] = domain
+    doc.setdefault("run", {})[key] = value
     Path(eff).write_text(yaml.safe_dump(doc, sort_keys=False))
 
 
@@ -95,8 +102,18 @@ def take_domain(build, domain, preferred, run_dir, info, eff, host, quiet):
     return dom, lock, note
 
 
+def read_pace(eff):
+    """run.pace of an effective scenario (0 when unpaced or unreadable)."""
+    try:
+        doc = yaml.safe_load(Path(eff).read_text()) or {}
+        return float((doc.get("run") or {}).get("pace") or 0)
+    except (OSError, yaml.YAMLError, TypeError, ValueError):
+        return 0.0
+
+
 def run_one(build, scenario, out_dir=None, domain=None, quiet=False, plots=True, debug=False,
-            host=None, deployment=None, all_hosts=None, netns_tag=None, in_process=False, netns_topology=None):
+            host=None, deployment=None, all_hosts=None, netns_tag=None, in_process=False, netns_topology=None,
+            pace=None):
     """Runs one federation; returns (exit code, run dir, summary or None).
 
     `domain` None: the scenario's run.domain if it names one, else a free domain
@@ -125,6 +142,13 @@ def run_one(build, scenario, out_dir=None, domain=None, quiet=False, plots=True,
     info = federation.check_scenario(build, src, effective=eff)
     if tmp:
         os.unlink(src)
+    if pace is not None:  # --pace: into the effective scenario every process reads
+        set_effective_run_key(eff, "pace", pace)
+        try:
+            info = federation.check_scenario(build, eff)
+        except federation.ScenarioInvalid as e:
+            print(f"aar run: --pace {pace}: {e}\naar run: nothing was started.", file=sys.stderr)
+            return 2, None, None
     lock, auto_domain = None, False
     if not in_process:  # the in-process composition uses no DDS
         try:
@@ -163,9 +187,18 @@ def _run_locked(build, scenario, run_dir, eff, info, domain, lock, quiet, plots,
         part = f" (the part on host {host})" if host else (" over hosts " + ", ".join(sorted(placed))
                                                               if dep.present else "")
         how = "" if in_process else (" (free, taken automatically)" if auto_domain else "")
+        if in_process:
+            # What runs: one process composing the models, with its own lockstep master.
+            models = [e["name"] for e in info["roster"] if e["role"] != "time_master"]
+            what = (f"one process (aar-federation) composing {len(models)} participants ({', '.join(models)}) "
+                    f"with its own lockstep master, no DDS")
+        else:
+            what = f"{len(info['roster'])} processes{part} on DDS domain {info['domain']}{how}"
+        pace = read_pace(eff)
         print(f"aar run: scenario '{info['name']}' ({scenario}), seed {info['seed']}, "
-              f"{info['end_step']} steps of {info['dt_s']} s, {len(info['roster'])} processes{part} "
-              + ("in one process (no DDS)" if in_process else f"on DDS domain {info['domain']}{how}")
+              f"{info['end_step']} steps of {info['dt_s']} s, {what}"
+              + (f", paced at {pace:g} x real time (about {info['end_step'] * float(info['dt_s']) / pace:.0f} s)"
+                 if pace > 0 else "")
               + f"\naar run: run folder {run_dir}", file=sys.stderr)
     env, wrap, ns, server = None, None, None, None
     try:
@@ -257,6 +290,13 @@ def _run_locked(build, scenario, run_dir, eff, info, domain, lock, quiet, plots,
             print(f"aar run: DEPARTED: {', '.join(gone)} (the simulation ran to its end; the aircraft left its "
                   f"envelope: summary.json receivers[].departed)", file=sys.stderr)
         ms = fed.master_summary or {}
+        pc = ms.get("pace")
+        if pc:
+            late = (f"; the federation could not keep up: {pc['overruns']} step(s) granted late, worst by "
+                    f"{pc['worst_lateness_s'] * 1e3:.1f} ms (it ran as fast as it could)" if pc["overruns"] else
+                    ", no step late")
+            print(f"aar run: paced at {pc['requested']:g} x real time: achieved {pc['achieved']:.4f} from the "
+                  f"first grant to STOP{late}", file=sys.stderr)
         print(f"aar run: done in {fed.wall:.1f} s wall "
               f"(simulated {ms.get('sim_time_s', 0):.1f} s, real-time factor {ms.get('real_time_factor', 0):.1f}); "
               f"results in {run_dir}", file=sys.stderr)
@@ -280,6 +320,8 @@ def main():
     r.add_argument("--quiet", action="store_true")
     r.add_argument("--no-plots", action="store_true")
     r.add_argument("--debug", action="store_true", help="stretch deadlines (breakpoints)")
+    r.add_argument("--pace", type=float, metavar="X",
+                   help="simulated time at X times wall time (run.pace; 0: as fast as possible)")
     r.add_argument("--in-process", action="store_true",
                    help="compose every service in one process without DDS (same results, faster)")
     r.add_argument("--deployment", help="deployment file (deploy/deployments/*.yaml) replacing the scenario's "
@@ -368,7 +410,7 @@ def main():
         code, run_dir, summary = run_one(a.build, a.scenario, a.out, a.domain, a.quiet, not a.no_plots, a.debug,
                                          host=a.host, deployment=a.deployment,
                                          all_hosts="netns" if a.all_hosts_netns else None, netns_tag=a.netns_tag,
-                                         in_process=a.in_process, netns_topology=a.netns_topology)
+                                         in_process=a.in_process, netns_topology=a.netns_topology, pace=a.pace)
         sys.exit(code)
     if a.cmd == "check":
         try:

@@ -228,9 +228,12 @@ class Federation:
             self.procs[e["name"]] = (subprocess.Popen(cmd, stdout=out, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
                                                       start_new_session=True, env=env, pass_fds=self.pass_fds), e)
 
-    def _progress_line(self, t, total, rtf):
+    def _progress_line(self, t, total, rtf, pace=None):
         evs = read_events(self.run_dir)
         parts = [f"t = {t:7.1f} / {total:.0f} s", f"x{rtf:5.1f} real time"]
+        if pace:  # a paced run (run.pace): the achieved factor and the late steps
+            parts[1] = (f"pace {pace['requested']:g}: x{pace['achieved']:.3f}, {pace['overruns']} late"
+                        + (f" (worst {pace['worst_lateness_s'] * 1e3:.0f} ms)" if pace["overruns"] else ""))
         for rid, lines in sorted(evs.items()):
             ev = [e for e in lines if e.get("type", "attempt") == "attempt"]
             dep = next((e for e in lines if e.get("type") == "departure"), None)
@@ -249,7 +252,8 @@ class Federation:
     def _record(self, r):
         if r.get("type") == "progress":
             if self.show_progress:
-                msg = self._progress_line(float(r["sim_time_s"]), float(r["end_time_s"]), float(r["rtf"]))
+                msg = self._progress_line(float(r["sim_time_s"]), float(r["end_time_s"]), float(r["rtf"]),
+                                          r.get("pace"))
                 sys.stderr.write("\r" + msg[:200].ljust(120) if sys.stderr.isatty() else msg + "\n")
                 sys.stderr.flush()
         elif r.get("type") == "result":

@@ -48,6 +48,7 @@ TimeMaster::TimeMaster(const Scenario& sc, const RosterEntry& self, std::shared_
   cfg.regrant_s = sc_.get<double>("run.regrant_s");
   cfg.origin = sc_.origin();
   cfg.domain = sc_.domain();
+  cfg.pace = sc_.get<double>("run.pace");
   std::vector<RosterEntry> roster;
   for (const auto& e : sc_.roster())
     if (e.index != self_.index) roster.push_back(e);
@@ -193,6 +194,7 @@ void TimeMaster::record_result(int exit_code, const std::string& reason, double 
   r.set_step_times(step_us_);
   for (const auto& [i, p] : core_->peers())
     r.step_function_us.emplace_back(p.entry.name, p.wall_step_s / std::max<uint32_t>(r.steps, 1) * 1e6);
+  r.pace = pace_status(core_->pacer(), r.steps, now());
   record_->result(r);
 }
 
@@ -236,14 +238,34 @@ int TimeMaster::run_loop() {
   auto t_run = Clock::now();
   auto last_progress = Clock::now();
   int64_t done = 0;
+  bool granted = false;  // the first step grant went out
+  uint64_t overruns_said = 0;
+  const auto& pacer = core_->pacer();
+  if (pacer.on())
+    log_->info("paced: simulated time at {} x wall time (run.pace), {:.3f} s of wall per step", pacer.pace(),
+               sc_.dt() / pacer.pace());
   while (true) {
     const bool joining = core_->phase() == lockstep::Master::Phase::joining;
-    std::string f = poll(joining ? 0.05 : 0.02);
+    // Paced: wake at the next grant's due time (absolute, aar/pacing.h), or on an event.
+    const double idle = joining ? 0.05 : 0.02;
+    std::string f = poll(std::clamp(core_->wake_s() - now(), 0.0, idle));
     if (!f.empty()) return abort_run(f);
     auto a = core_->advance(now());
+    if (a.progressed) {
+      done = core_->done();
+      step_us_.progressed(done, now());
+    }
+    if (pacer.overruns() > overruns_said) {
+      if (overruns_said == 0)
+        log_->warn("pace {} not met: step {} became grantable {:.1f} ms after its due time; the run goes on as "
+                   "fast as it can and counts the late steps (summary.json run.pace)",
+                   pacer.pace(), pacer.first_late_step(), pacer.first_late_s() * 1e3);
+      overruns_said = pacer.overruns();
+    }
     switch (a.kind) {
       case lockstep::Master::Action::wait:
-        continue;
+        if (!a.progressed) continue;
+        break;
       case lockstep::Master::Action::abort:
         if (a.roster) {
           // The roster never completed: say so, tell whoever is there, exit join_timeout.
@@ -281,16 +303,15 @@ int TimeMaster::run_loop() {
       case lockstep::Master::Action::stop:
         break;
     }
-    if (a.tick.state() == msg::RUN_INIT && !a.regrant) {
+    if (a.kind != lockstep::Master::Action::wait && a.tick.state() == msg::RUN_INIT && !a.regrant) {
       log_->info("roster complete ({} participants) in {:.2f} s", core_->peers().size(), seconds_since(t_join));
       t_run = Clock::now();
       t_run_ = t_run;
       last_progress = Clock::now();
     }
-    if (a.tick.state() == msg::RUN_STEP && !a.progressed && !a.regrant) step_us_.start(now());  // the first grant
-    if (a.progressed) {
-      done = core_->done();
-      step_us_.progressed(done, now());
+    if (a.kind == lockstep::Master::Action::publish && a.tick.state() == msg::RUN_STEP && !granted) {
+      granted = true;
+      step_us_.start(now());  // the first grant
     }
     if (a.kind == lockstep::Master::Action::stop) {
       const double wall = seconds_since(t_run);
@@ -299,16 +320,25 @@ int TimeMaster::run_loop() {
       log_->info("summary: {} steps, simulated {:.3f} s, wall {:.3f} s, {:.1f} steps/s, real-time factor {:.2f}, "
                  "{} re-grants",
                  end, end * sc_.dt(), wall, end / wall, end * sc_.dt() / wall, core_->regrants());
+      if (pacer.on())
+        log_->info("pace: requested {}, achieved {:.4f} (first grant to STOP), {} step(s) granted late, worst "
+                   "lateness {:.1f} ms",
+                   pacer.pace(), pacer.achieved(end, now()), pacer.overruns(), pacer.worst_late_s() * 1e3);
       break;
     }
-    publish(a.tick);
+    if (a.kind != lockstep::Master::Action::wait) publish(a.tick);
     if (a.progressed && seconds_since(last_progress) >= progress_every) {
       last_progress = Clock::now();
       const double wall = seconds_since(t_run);
       const double t_sim = done * sc_.dt();
-      log_->info("progress: t = {:.2f} s of {:.2f} s, step {}/{}, {:.0f} steps/s, real-time factor {:.1f}", t_sim,
-                 end * sc_.dt(), done, end, done / wall, t_sim / wall);
-      if (record_) record_->progress(static_cast<uint32_t>(done), end, sc_.dt(), wall);
+      const auto ps = pace_status(pacer, done, now());
+      if (pacer.on())
+        log_->info("progress: t = {:.2f} s of {:.2f} s, step {}/{}, pace {} achieved {:.3f}, {} late, worst {:.1f} ms",
+                   t_sim, end * sc_.dt(), done, end, ps.requested, ps.achieved, ps.overruns, ps.worst_late_s * 1e3);
+      else
+        log_->info("progress: t = {:.2f} s of {:.2f} s, step {}/{}, {:.0f} steps/s, real-time factor {:.1f}", t_sim,
+                   end * sc_.dt(), done, end, done / wall, t_sim / wall);
+      if (record_) record_->progress(static_cast<uint32_t>(done), end, sc_.dt(), wall, ps);
     }
   }
   log_->info("window: {} step(s); the fastest participant reported up to {} step(s) ahead of the slowest",

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "aar/node.h"
+#include "aar/pacing.h"
 
 namespace aar::lockstep {
 
@@ -166,6 +167,8 @@ class Master {
     double regrant_s = 0;        // re-publish the grant after this long without progress
     std::string origin;          // scenario file, for messages
     int domain = 0;
+    double pace = 0;             // run.pace: 0 as fast as possible; X > 0: simulated time at
+                                 // X times wall time (aar/pacing.h; needs a real clock in advance())
   };
   struct Peer {
     RosterEntry entry;
@@ -229,6 +232,12 @@ class Master {
   int64_t max_lead() const { return max_lead_; }
   const std::map<uint16_t, Peer>& peers() const { return peers_; }
   std::string describe(const Peer& p) const;
+  /// Pacing (cfg.pace > 0): the schedule and its overruns.
+  const Pacer& pacer() const { return pacer_; }
+  /// Paced: the time at which advance() will next release a grant or STOP that is waiting
+  /// for its due time (+infinity when none is: unpaced, or waiting for the participants).
+  /// The driver sleeps until then (or until an event arrives).
+  double wake_s() const;
   /// Seconds from the roster's completion (INIT) to `now_s`; 0 before.
   double run_seconds(double now_s) const { return phase_ == Phase::joining ? 0.0 : now_s - t_init_; }
 
@@ -236,6 +245,7 @@ class Master {
   msg::Tick tick(msg::RunState state, uint32_t step, const std::string& reason, uint32_t window_end = 0) const;
   Action publish(msg::RunState state, uint32_t step, double now_s, bool regrant, uint32_t window_end = 0);
   Action grant(double now_s);
+  Action advance_paced(double now_s, int64_t m);
   int64_t min_done() const;
   std::string late(int64_t below) const;
 
@@ -254,6 +264,7 @@ class Master {
   uint32_t window_end_ = 0;
   uint64_t regrants_ = 0;
   int64_t max_lead_ = 0;
+  Pacer pacer_;
 };
 
 }  // namespace aar::lockstep

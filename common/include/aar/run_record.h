@@ -5,12 +5,18 @@
 // of a run's progress or result (no log text).
 //
 //   {"type": "progress", "writer", "step", "end_step", "sim_time_s", "end_time_s", "wall_s",
-//    "steps_per_s", "rtf"}                                   about once per wall second
+//    "steps_per_s", "rtf", "pace"}                           about once per wall second
 //   {"type": "result", "writer", "state": "stop" | "abort", "exit_code", "steps", "end_step",
 //    "sim_time_s", "wall_s", "steps_per_s", "real_time_factor", "regrants", "reason",
 //    "participant", "participants", "window_steps", "max_lead_steps",
 //    "step_time_us": {"median", "p99", "max", "n"} | null (no step completed),
-//    "step_function_us": {participant: mean us per step}}   once, at the end
+//    "step_function_us": {participant: mean us per step},
+//    "pace"}                                                once, at the end
+//
+// "pace" is null in an unpaced run (run.pace 0), else {"requested": X, "achieved": the
+// simulated time over the wall time from the first grant (to STOP in the result),
+// "overruns": steps granted after their due time, "worst_lateness_s", "first_late_step"
+// (-1: none)} (aar/pacing.h).
 //
 // Every line is written whole and flushed, so a reader that tails the file while the run
 // goes on sees complete records (a partial last line only while it is being written).
@@ -20,6 +26,8 @@
 #include <string>
 #include <utility>
 #include <vector>
+
+#include "aar/pacing.h"
 
 namespace aar {
 
@@ -50,6 +58,27 @@ class StepTimes {
   int64_t done_ = 0;
 };
 
+/// The pacing figures of a paced run (aar/pacing.h); requested 0: not paced.
+struct PaceStatus {
+  double requested = 0;
+  double achieved = 0;
+  uint64_t overruns = 0;
+  double worst_late_s = 0;
+  int64_t first_late_step = -1;
+};
+
+/// The figures of `p` after `steps` steps at now_s (the pacer's clock).
+inline PaceStatus pace_status(const Pacer& p, int64_t steps, double now_s) {
+  PaceStatus s;
+  if (!p.on()) return s;
+  s.requested = p.pace();
+  s.achieved = p.achieved(steps, now_s);
+  s.overruns = p.overruns();
+  s.worst_late_s = p.worst_late_s();
+  s.first_late_step = p.first_late_step();
+  return s;
+}
+
 class RunRecord {
  public:
   struct Result {
@@ -73,6 +102,7 @@ class RunRecord {
     uint64_t step_samples = 0;
     void set_step_times(const StepTimes& t);  // has_step_times etc. (nothing if t is empty)
     std::vector<std::pair<std::string, double>> step_function_us;  // participant, mean us per step
+    PaceStatus pace;               // requested 0: not paced ("pace": null)
   };
 
   /// Opens (truncates) run_dir/run.jsonl. An empty run_dir records nothing. `writer`
@@ -84,7 +114,7 @@ class RunRecord {
   RunRecord& operator=(const RunRecord&) = delete;
 
   /// A progress record (step = steps completed so far).
-  void progress(uint32_t step, uint32_t end_step, double dt, double wall_s);
+  void progress(uint32_t step, uint32_t end_step, double dt, double wall_s, const PaceStatus& pace = {});
   /// The final record.
   void result(const Result& r);
   const std::filesystem::path& path() const { return path_; }

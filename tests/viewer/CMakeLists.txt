@@ -1,0 +1,16 @@
+# Issue 19: real-time pacing and the live view.
+
+# Pacing in the lockstep master core (aar/pacing.h), no DDS, no clock: milliseconds.
+add_executable(aar_pacing_core_tests test_pacing_core.cpp)
+target_link_libraries(aar_pacing_core_tests PRIVATE aar_common GTest::gtest_main)
+gtest_discover_tests(aar_pacing_core_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60 LABELS "viewer;core")
+
+# Paced federations and compositions (about 30 s of wall: the runs are paced). DDS
+# domains 200-203. RUN_SERIAL: the wall-time checks must not share the 2 cores with
+# heavy federations.
+add_executable(aar_pacing_tests test_pacing.cpp)
+target_link_libraries(aar_pacing_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+target_include_directories(aar_pacing_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests/foundation)
+target_compile_definitions(aar_pacing_tests PRIVATE AAR_TEST_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+add_dependencies(aar_pacing_tests aar_time_master aar_test_participant aar_federation)
+gtest_discover_tests(aar_pacing_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS viewer RUN_SERIAL TRUE)
