@@ -68,8 +68,9 @@ def check_records(label, recs, completed, writer):
     res = results[-1] if results else {}
     keys = {"type", "writer", "state", "exit_code", "steps", "end_step", "sim_time_s", "wall_s", "steps_per_s",
             "real_time_factor", "regrants", "reason", "participant", "participants", "window_steps",
-            "max_lead_steps", "step_time_us", "step_function_us"}
+            "max_lead_steps", "step_time_us", "step_function_us", "pace"}
     check(set(res) == keys, f"{label}: result keys {sorted(set(res) ^ keys)} differ")
+    check(res.get("pace", 0) is None, f"{label}: pace null in an unpaced run")
     check(res.get("writer") == writer, f"{label}: result writer")
     check(res.get("end_step") == STEPS, f"{label}: result end_step")
     check(sorted(res.get("step_function_us", {})) == ["counter-a", "counter-b", "counter-c"],
