@@ -27,6 +27,11 @@ std::vector<Param> run_section() {
        "discovery: discovery-server client)"},
       {"run.discovery_server", T::String, "\"\"", 0, 0, "", "IP:port of a Fast DDS discovery server (profile 'discovery')"},
       {"run.recorder", T::Bool, "false", 0, 0, "", "add the recorder participant to the roster"},
+      {"view", T::Section, "", 0, 0, "",
+       "live 3D view in the browser (services/viewer): a read-only DDS subscriber, not on the roster"},
+      {"view.enabled", T::Bool, "false", 0, 0, "", "deploy/aar run starts the viewer (as --view does)"},
+      {"view.port", T::Int, "0", 0, 65535, "", "TCP port of the page on 127.0.0.1 (0: a free one, printed)"},
+      {"view.rate_hz", T::Float, "30", 1, 120, "Hz", "display rate: state pushed to the browser at most this often"},
   };
 }
 

@@ -22,6 +22,7 @@ import domains  # noqa: E402
 import federation  # noqa: E402
 import hosts  # noqa: E402
 import results  # noqa: E402
+import viewer  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
 DEFAULT_SCENARIO = ROOT / "deploy" / "scenarios" / "default.yaml"
@@ -111,9 +112,18 @@ def read_pace(eff):
         return 0.0
 
 
+def reads_view(eff):
+    """view.enabled of an effective scenario."""
+    try:
+        doc = yaml.safe_load(Path(eff).read_text()) or {}
+        return bool((doc.get("view") or {}).get("enabled"))
+    except (OSError, yaml.YAMLError):
+        return False
+
+
 def run_one(build, scenario, out_dir=None, domain=None, quiet=False, plots=True, debug=False,
             host=None, deployment=None, all_hosts=None, netns_tag=None, in_process=False, netns_topology=None,
-            pace=None):
+            pace=None, view=False):
     """Runs one federation; returns (exit code, run dir, summary or None).
 
     `domain` None: the scenario's run.domain if it names one, else a free domain
@@ -149,6 +159,16 @@ def run_one(build, scenario, out_dir=None, domain=None, quiet=False, plots=True,
         except federation.ScenarioInvalid as e:
             print(f"aar run: --pace {pace}: {e}\naar run: nothing was started.", file=sys.stderr)
             return 2, None, None
+    if view == "scenario":  # the command line did not ask: the scenario's view.enabled decides
+        view = reads_view(eff)
+    if view and in_process:
+        print("aar run: --view (or view.enabled) needs a DDS federation: the viewer subscribes over DDS, and the "
+              "in-process composition has none. Run without --in-process to watch it live, or record it "
+              "(run.recorder: true) and watch the recording with deploy/aar view RUN_DIR/recording.mcap.\n"
+              "aar run: nothing was started.", file=sys.stderr)
+        if made_dir:
+            shutil.rmtree(run_dir, ignore_errors=True)
+        return 2, None, None
     lock, auto_domain = None, False
     if not in_process:  # the in-process composition uses no DDS
         try:
@@ -167,14 +187,14 @@ def run_one(build, scenario, out_dir=None, domain=None, quiet=False, plots=True,
             set_effective_domain(eff, domain)
     try:
         return _run_locked(build, scenario, run_dir, eff, info, domain, lock, quiet, plots, debug, host, all_hosts,
-                           netns_tag, in_process, netns_topology, auto_domain=auto_domain)
+                           netns_tag, in_process, netns_topology, auto_domain=auto_domain, view=view)
     finally:
         if lock is not None:
             lock.release()
 
 
 def _run_locked(build, scenario, run_dir, eff, info, domain, lock, quiet, plots, debug, host, all_hosts,
-                netns_tag, in_process, netns_topology, auto_domain=False):
+                netns_tag, in_process, netns_topology, auto_domain=False, view=False):
     if domain is not None:
         info["domain"] = domain
     dep = hosts.Deployment(eff)
@@ -226,6 +246,15 @@ def _run_locked(build, scenario, run_dir, eff, info, domain, lock, quiet, plots,
                                     in_process=in_process)
         if lock is not None:
             fed.pass_fds = (lock.fd,)  # the domain stays locked while any process of the run lives
+        watcher = None
+        if view:
+            watcher = viewer.RunViewer(build, eff, run_dir, quiet)
+            try:
+                watcher.start()
+            except viewer.ViewerError as e:
+                print(f"aar run: {e}\naar run: nothing was started (run without --view, or fix the above).",
+                      file=sys.stderr)
+                return 2, run_dir, None
         try:
             fed.start()
             codes = fed.wait()
@@ -233,6 +262,9 @@ def _run_locked(build, scenario, run_dir, eff, info, domain, lock, quiet, plots,
             fed.kill()
             print("\naar run: interrupted; processes stopped", file=sys.stderr)
             return 130, run_dir, None
+        finally:
+            if watcher is not None:
+                watcher.close()
         if ns is not None:
             (run_dir / "netns_tx_packets.json").write_text(
                 json.dumps({h: ns.tx_packets(h) for h in ns.ns}, indent=1) + "\n")
@@ -320,6 +352,8 @@ def main():
     r.add_argument("--quiet", action="store_true")
     r.add_argument("--no-plots", action="store_true")
     r.add_argument("--debug", action="store_true", help="stretch deadlines (breakpoints)")
+    r.add_argument("--view", action="store_true",
+                   help="live 3D view in the browser (aar-viewer on 127.0.0.1; view section of the scenario)")
     r.add_argument("--pace", type=float, metavar="X",
                    help="simulated time at X times wall time (run.pace; 0: as fast as possible)")
     r.add_argument("--in-process", action="store_true",
@@ -378,6 +412,10 @@ def main():
     b.add_argument("--receivers", type=int, default=8, help="teardown: receivers per run (8: 27 processes)")
     b.add_argument("--lease", type=float, help="teardown: participant lease [s] instead of infinite (before: 2)")
     p = sub.add_parser("replay", help="publish recorded topics (MCAP) into a federation next to live services")
+    vw = sub.add_parser("view", help="watch a recording in the browser (play, pause, step, speed, slider)")
+    vw.add_argument("file", help="a recording (RUN_DIR/recording.mcap)")
+    vw.add_argument("--port", type=int, default=0, help="TCP port on 127.0.0.1 (default: a free one, printed)")
+    vw.add_argument("--out", help="folder for viewer.json and the viewer's log (default: the recording's folder)")
     p.add_argument("file")
     p.add_argument("--topics", help="comma-separated topics to replay (default: inputs of --replace)")
     p.add_argument("--replace", help="service(s) run live against the recording, e.g. guidance")
@@ -410,7 +448,8 @@ def main():
         code, run_dir, summary = run_one(a.build, a.scenario, a.out, a.domain, a.quiet, not a.no_plots, a.debug,
                                          host=a.host, deployment=a.deployment,
                                          all_hosts="netns" if a.all_hosts_netns else None, netns_tag=a.netns_tag,
-                                         in_process=a.in_process, netns_topology=a.netns_topology, pace=a.pace)
+                                         in_process=a.in_process, netns_topology=a.netns_topology, pace=a.pace,
+                                         view=True if a.view else "scenario")
         sys.exit(code)
     if a.cmd == "check":
         try:
@@ -448,6 +487,8 @@ def main():
             sys.exit(bench.soak(a.build, a.steps or 1_000_000, a.in_process, a.window))
         sys.exit(bench.lockstep(a.build, a.steps or 3000, a.secure, rep or 3, 8 if a.window is None else a.window,
                                 "counter" if a.coupled else "idle"))
+    if a.cmd == "view":
+        sys.exit(viewer.view_recording(a.build, a.file, a.out, a.port))
     if a.cmd == "replay":
         import replay
         sys.exit(replay.run(a.build, a.file, a.topics, a.replace, a.out, a.domain, run_one))

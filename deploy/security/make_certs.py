@@ -60,7 +60,13 @@ ROLES = {
     "recorder": (LOCKSTEP_PUB, ["aar/*"]),
     # Replay publishes recorded data topics in place of their producers.
     "replay": (LOCKSTEP_PUB + DATA_TOPICS, LOCKSTEP_SUB),
+    # The viewer (services/viewer) is not on the roster: it reads what the page draws and
+    # may publish nothing at all (not even a Join).
+    "viewer": ([], ["aar/TankerState", "aar/DrogueState", "aar/ReceiverState", "aar/GuidanceCommand",
+                    "aar/DockingEvent"]),
 }
+# Identities made beside the roster's: the read-only viewer (deploy/aar run --view).
+EXTRA = [("viewer", "viewer")]
 DOMAINS = (0, 232)  # every domain a scenario may use (run.domain range)
 
 
@@ -172,6 +178,12 @@ def xml_time(openssl_date: str) -> str:
 def permissions_xml(name, subject, not_before, not_after, pub, sub):
     def topics(ts):
         return "".join(f"\n            <topic>{t}</topic>" for t in ts)
+    # A participant that may publish nothing has no publish rule (default DENY).
+    publish = f"""        <publish>
+          <topics>{topics(pub)}
+          </topics>
+        </publish>
+""" if pub else ""
     return f"""<?xml version="1.0" encoding="UTF-8"?>
 <!-- Permissions of aarsim participant '{name}' (OMG DDS-SECURITY 1.1, 9.4.1.3). -->
 <dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
@@ -185,11 +197,7 @@ def permissions_xml(name, subject, not_before, not_after, pub, sub):
       </validity>
       <allow_rule>
         <domains><id_range><min>{DOMAINS[0]}</min><max>{DOMAINS[1]}</max></id_range></domains>
-        <publish>
-          <topics>{topics(pub)}
-          </topics>
-        </publish>
-        <subscribe>
+{publish}        <subscribe>
           <topics>{topics(sub)}
           </topics>
         </subscribe>
@@ -289,9 +297,13 @@ def main(argv=None):
     smime_sign(d, d / "governance.xml", d / "governance.p7s")
     for e in info["roster"]:
         issue(d, e["name"], e["role"], a.days)
+    for name, role in EXTRA:
+        if all(e["name"] != name for e in info["roster"]):
+            issue(d, name, role, a.days)
     (d / "roster.json").write_text(json.dumps(info["roster"], indent=1) + "\n")
     names = ", ".join(e["name"] for e in info["roster"])
-    print(f"aar certs: {d}: CA, governance, {len(info['roster'])} identities with permissions ({names})")
+    print(f"aar certs: {d}: CA, governance, {len(info['roster'])} identities with permissions ({names}), "
+          f"and the read-only {', '.join(n for n, r in EXTRA)}")
     print(f"aar certs: use it with `security: {{enabled: true, dir: {d}}}` in the scenario")
     return 0
 

@@ -14,3 +14,16 @@ target_include_directories(aar_pacing_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests/fo
 target_compile_definitions(aar_pacing_tests PRIVATE AAR_TEST_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 add_dependencies(aar_pacing_tests aar_time_master aar_test_participant aar_federation)
 gtest_discover_tests(aar_pacing_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS viewer RUN_SERIAL TRUE)
+
+# The viewer through the launcher, in headless Chromium (tests/viewer/browser: puppeteer-
+# core, pinned by its lock file). Skipped (77) with the reason where Chromium, Node.js or
+# the npm packages are missing. DDS domains 204-209 (AAR_DOMAIN_RANGE of the launcher).
+if(TARGET aar_viewer AND TARGET aar_scenario AND TARGET aar_time_master AND TARGET aar_federation)
+  foreach(_m live recording refuse)
+    add_test(NAME Viewer.${_m}
+      COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_viewer.py ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR} ${_m})
+    set_tests_properties(Viewer.${_m} PROPERTIES TIMEOUT 600 LABELS viewer SKIP_RETURN_CODE 77
+      RESOURCE_LOCK aar_viewer_domains)
+  endforeach()
+  set_tests_properties(Viewer.live PROPERTIES RUN_SERIAL TRUE)
+endif()
