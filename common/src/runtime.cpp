@@ -117,7 +117,7 @@ class DdsRuntime {
   // Profile of steps 0 .. end - 1 [s]: in the step call (model + writes), DDS writes,
   // draining inputs, writing StepDone, waiting on the WaitSet (before INIT counted apart).
   double step_s_ = 0.0, write_s_ = 0.0, take_s_ = 0.0, report_s_ = 0.0, wait_s_ = 0.0, wait_start_s_ = 0.0;
-  uint64_t writes_ = 0, wakeups_ = 0;
+  uint64_t writes_ = 0, wakeups_ = 0, takes_ = 0;
   Clock::time_point t_first_step_ = Clock::now();
 };
 
@@ -141,7 +141,7 @@ void DdsRuntime::connect_ports() {
       dds::DataReader* r = dds_.reader<T>();
       attach_reader(r);
       drains_.push_back([this, r, in] {
-        take_all<T>(r, [&](const T& s, const dds::SampleInfo& info) {
+        takes_ += take_all<T>(r, [&](const T& s, const dds::SampleInfo& info) {
           note(TopicTraits<T>::name, core_->take(*in, s, writer_id(info)));
         });
       });
@@ -389,7 +389,7 @@ int DdsRuntime::run_loop() {
       if (*k == 0) {  // the profile covers steps 0 .. end - 1
         t_first_step_ = Clock::now();
         write_s_ = take_s_ = wait_s_ = report_s_ = 0.0;
-        writes_ = wakeups_ = 0;
+        writes_ = wakeups_ = takes_ = 0;
       }
       const auto t0 = Clock::now();
       std::string err = core_->call_step(*k);
@@ -513,13 +513,13 @@ void DdsRuntime::log_profile(int64_t steps) {
   const double total = seconds(Clock::now() - t_first_step_);
   const double other = std::max(0.0, total - step_s_ - take_s_ - wait_s_ - report_s_);
   log_->info("profile per step over {} steps: model {:.1f} us, DDS writes {:.1f} us ({:.2f} samples), DDS takes "
-             "{:.1f} us, StepDone {:.1f} us, waiting {:.1f} us ({:.2f} wake-ups), other {:.1f} us; wall {:.1f} us",
-             steps, model / n * 1e6, write_s_ / n * 1e6, writes_ / n, take_s_ / n * 1e6, report_s_ / n * 1e6,
+             "{:.1f} us ({:.2f} samples), StepDone {:.1f} us, waiting {:.1f} us ({:.2f} wake-ups), other {:.1f} us; wall {:.1f} us",
+             steps, model / n * 1e6, write_s_ / n * 1e6, writes_ / n, take_s_ / n * 1e6, takes_ / n, report_s_ / n * 1e6,
              wait_s_ / n * 1e6, wakeups_ / n, other / n * 1e6, total / n * 1e6);
   if (run_dir_.empty()) return;
   std::ofstream f(run_dir_ / (self_.name + "_profile.json"));
   f << "{\"steps\": " << steps << ", \"model_us\": " << model / n * 1e6 << ", \"write_us\": " << write_s_ / n * 1e6
-    << ", \"samples_per_step\": " << writes_ / n << ", \"take_us\": " << take_s_ / n * 1e6
+    << ", \"samples_per_step\": " << writes_ / n << ", \"take_us\": " << take_s_ / n * 1e6 << ", \"received_per_step\": " << takes_ / n
     << ", \"stepdone_us\": " << report_s_ / n * 1e6 << ", \"wait_us\": " << wait_s_ / n * 1e6
     << ", \"wakeups_per_step\": " << wakeups_ / n << ", \"other_us\": " << other / n * 1e6
     << ", \"wall_us\": " << total / n * 1e6 << "}\n";

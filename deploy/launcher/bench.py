@@ -484,7 +484,8 @@ def run_measured(build, scenario, run_dir, domain=None, in_process=False, interv
     ms = fed.master_summary or {}
     res.update(wall_s=fed.wall, master_wall_s=ms.get("wall_s", NAN), sim_s=ms.get("sim_time_s", NAN),
                steps=ms.get("steps", 0), hwm_kb=dict(sampler.hwm), series=sampler.series or [],
-               events={f.name: f.read_text() for f in sorted(run_dir.glob("events-*.jsonl"))})
+               events={f.name: f.read_text() for f in sorted(run_dir.glob("events-*.jsonl"))},
+               profile=_profiles(run_dir))
     failure = fed.first_failure(codes)
     if failure or not ms:
         name, code, why = failure or ("time master", codes, "no result record in run.jsonl")
@@ -496,6 +497,51 @@ def run_measured(build, scenario, run_dir, domain=None, in_process=False, interv
         return res
     res["ok"] = True
     return res
+
+
+def _profiles(run_dir):
+    """Every participant's per-step profile (<name>_profile.json, written by the DDS
+    runtime at STOP: common/src/runtime.cpp log_profile), by participant name."""
+    out = {}
+    for f in sorted(Path(run_dir).glob("*_profile.json")):
+        try:
+            out[f.name[: -len("_profile.json")]] = json.loads(f.read_text())
+        except (OSError, ValueError):
+            pass
+    return out
+
+
+PROFILE_COLUMNS = [("model_us", "model us"), ("write_us", "writes us"), ("samples_per_step", "written"),
+                   ("take_us", "takes us"), ("received_per_step", "received"), ("stepdone_us", "StepDone us"),
+                   ("wait_us", "wait us"), ("wakeups_per_step", "wake-ups"), ("other_us", "other us"),
+                   ("wall_us", "wall us")]
+
+
+def print_profiles(label, runs):
+    """The per-step profile of every participant of `runs` (medians over the runs): where
+    a step's wall time goes (model, DDS writes, takes, StepDone, waiting) and the samples
+    written / received and WaitSet wake-ups per step."""
+    names = []
+    for r in runs:
+        for n in r.get("profile", {}):
+            if n not in names:
+                names.append(n)
+    if not names:
+        return
+    print(f"\nper-step profile, {label} (median over repeats; us per step; written / received: samples per "
+          f"step; wake-ups: WaitSet returns per step)")
+    print(f"{'participant':>12} | " + " | ".join(f"{h:>11}" for _, h in PROFILE_COLUMNS))
+    tot = {k: [] for k, _ in PROFILE_COLUMNS}
+    for n in names:
+        cells = []
+        for k, _ in PROFILE_COLUMNS:
+            vals = [r["profile"][n][k] for r in runs if n in r.get("profile", {}) and k in r["profile"][n]]
+            cells.append(f"{med(vals):11.2f}" if vals else f"{'-':>11}")
+        print(f"{n:>12} | " + " | ".join(cells))
+    for k, _ in PROFILE_COLUMNS:
+        per_run = [sum(p[k] for p in r.get("profile", {}).values() if k in p) for r in runs]
+        tot[k] = med(per_run) if per_run else NAN
+    print(f"{'sum':>12} | " + " | ".join(f"{tot[k]:11.2f}" for k, _ in PROFILE_COLUMNS))
 
 
 def _scenario_with(src, dst, run=None, mutate=None):
@@ -579,6 +625,9 @@ def federation_bench(build, repeats=3, duration=None, window=8, scenario=DEFAULT
             n_att = sum(len(t.splitlines()) for t in ref["events"].values())
             print(f"docking events (events-*.jsonl, {n_att} attempts) of {label} vs distributed W=1: "
                   f"{'identical' if same else 'DIFFERENT'}")
+    for label, inproc, _ in modes:
+        if not inproc:
+            print_profiles(label, ok[label])
     print("\npeak resident memory (VmHWM, MB; median over repeats; /proc polled every 0.1 s until exit)")
     names = []
     for label, inproc, _ in modes:
