@@ -4,6 +4,11 @@
 #include <unistd.h>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/topic/ContentFilteredTopic.hpp>
+#include <fastdds/dds/topic/IContentFilter.hpp>
+#include <fastdds/dds/topic/IContentFilterFactory.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastdds/dds/log/Log.hpp>
 #include <spdlog/spdlog.h>
 
@@ -15,6 +20,7 @@
 #include <sstream>
 #include <thread>
 #include <set>
+#include <unordered_set>
 
 #include "aar/scenario.h"
 
@@ -42,7 +48,97 @@ std::string qos_profile_path(const std::string& name) {
                  "); set run.qos_profile to local, udp or discovery, or AAR_QOS_DIR");
 }
 
+std::optional<uint32_t> payload_key(const std::string& type_name, const unsigned char* data, size_t length) {
+  // XCDR1 (plain CDR) of a @final type: 4 bytes of encapsulation (0x0000 big endian,
+  // 0x0001 little endian), then the Stamp header (run_id u32 @0, step u32 @4, sim_time
+  // double @8) and the key: WindSample kind (enum, u32 @16) and body_id (u16 @20),
+  // every other type one u16 @16. Offsets count from the end of the encapsulation.
+  if (length < 4 || data[0] != 0 || data[1] > 1) return std::nullopt;
+  const bool little = data[1] == 1;
+  const unsigned char* b = data + 4;
+  const size_t n = length - 4;
+  auto u16 = [&](size_t at) {
+    return little ? static_cast<uint32_t>(b[at] | (b[at + 1] << 8)) : static_cast<uint32_t>((b[at] << 8) | b[at + 1]);
+  };
+  auto u32 = [&](size_t at) {
+    return little ? (static_cast<uint32_t>(u16(at + 2)) << 16) | u16(at)
+                  : (static_cast<uint32_t>(u16(at)) << 16) | u16(at + 2);
+  };
+  if (type_name == TopicTraits<msg::WindSample>::type_name) {
+    if (n < 22) return std::nullopt;
+    return (u32(16) << 16) | u16(20);
+  }
+  if (n < 18) return std::nullopt;
+  return u16(16);
+}
+
+std::vector<uint32_t> parse_key_filter(const std::string& expression) {
+  std::vector<uint32_t> keys;
+  size_t i = 0;
+  while (i < expression.size()) {
+    size_t j = expression.find(',', i);
+    if (j == std::string::npos) j = expression.size();
+    const std::string item = expression.substr(i, j - i);
+    bool digits = !item.empty() && item.size() <= 10;
+    for (char c : item) digits = digits && c >= '0' && c <= '9';
+    const unsigned long long v = digits ? std::stoull(item) : 0;
+    if (!digits || v > 0xffffffffULL)
+      throw DdsError("key filter expression '" + expression + "': '" + item +
+                     "' is not a key (expected decimal keys separated by commas, e.g. \"1,2,65537\")");
+    keys.push_back(static_cast<uint32_t>(v));
+    i = j + 1;
+  }
+  return keys;
+}
+
 namespace {
+
+// The key filter of one reader: drops the samples of the listed keys.
+class KeyFilter final : public dds::IContentFilter {
+ public:
+  KeyFilter(std::string type, std::vector<uint32_t> dropped)
+      : type_(std::move(type)), dropped_(dropped.begin(), dropped.end()) {}
+  bool evaluate(const SerializedPayload& payload, const FilterSampleInfo&, const GUID_t&) const override {
+    const auto key = payload_key(type_, payload.data, payload.length);
+    return !key || dropped_.count(*key) == 0;
+  }
+
+ private:
+  std::string type_;
+  std::unordered_set<uint32_t> dropped_;
+};
+
+// Registered with every participant under key_filter_class: by the readers' participants
+// (their filtered topics) and by the writers' (writer-side filtering of the readers that
+// announced such a filter in discovery).
+class KeyFilterFactory : public dds::IContentFilterFactory {
+ public:
+  ReturnCode_t create_content_filter(const char*, const char* type_name, const dds::TopicDataType*,
+                                     const char* expression, const ParameterSeq& params,
+                                     dds::IContentFilter*& instance) override {
+    if (params.length() != 0) return ReturnCode_t::RETCODE_BAD_PARAMETER;
+    if (!expression) return instance ? ReturnCode_t::RETCODE_OK : ReturnCode_t::RETCODE_BAD_PARAMETER;
+    std::vector<uint32_t> keys;
+    try {
+      keys = parse_key_filter(expression);
+    } catch (const DdsError&) {
+      return ReturnCode_t::RETCODE_BAD_PARAMETER;
+    }
+    delete static_cast<KeyFilter*>(instance);
+    instance = new KeyFilter(type_name ? type_name : "", std::move(keys));
+    return ReturnCode_t::RETCODE_OK;
+  }
+  ReturnCode_t delete_content_filter(const char*, dds::IContentFilter* instance) override {
+    delete static_cast<KeyFilter*>(instance);
+    return ReturnCode_t::RETCODE_OK;
+  }
+};
+
+KeyFilterFactory& key_filter_factory() {
+  static KeyFilterFactory* f = new KeyFilterFactory();  // never destroyed: outlives every participant
+  return *f;
+}
+
 std::mutex g_profiles_mutex;
 std::set<std::string> g_loaded_profiles;
 
@@ -330,6 +426,8 @@ Participant::Participant(int domain, const std::string& qos_profile, const std::
     throw DdsError("cannot create a DDS participant on domain " + std::to_string(domain) +
                    " with " + path);
   }
+  if (participant_->register_content_filter_factory(key_filter_class, &key_filter_factory()) != ReturnCode_t::RETCODE_OK)
+    throw DdsError(std::string("cannot register the content filter class ") + key_filter_class);
   publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
   if (!publisher_ || !subscriber_) throw DdsError("cannot create DDS publisher/subscriber");
@@ -366,7 +464,13 @@ dds::Topic* Participant::topic_impl(const std::string& name,
 }
 
 dds::DataWriter* Participant::create_writer(dds::Topic* t, const char* profile) {
-  auto* w = publisher_->create_datawriter_with_profile(t, profile);
+  dds::DataWriterQos q;
+  if (publisher_->get_datawriter_qos_from_profile(profile, q) != ReturnCode_t::RETCODE_OK)
+    throw DdsError("cannot create a writer for " + t->get_name() + ": QoS profile " + profile + " missing");
+  // Writer-side key filtering for up to 512 filtered readers (Fast DDS 2.9's default is
+  // 32; the 8-receiver scaling run has 16 on ReceiverState).
+  q.writer_resource_limits().reader_filters_allocation = eprosima::fastrtps::ResourceLimitedContainerConfig(0, 512, 1);
+  auto* w = publisher_->create_datawriter(t, q);
   if (!w && secure_) {
     throw DdsError("DDS security refused a writer for " + t->get_name() + ": the permissions of '" + name_ +
                    "' do not allow publishing it");
@@ -382,6 +486,32 @@ dds::DataReader* Participant::create_reader(dds::Topic* t, const char* profile) 
                    "' do not allow subscribing to it");
   }
   if (!r) throw DdsError("cannot create a reader for " + t->get_name() + " with profile " + profile);
+  return r;
+}
+
+dds::DataReader* Participant::create_filtered_reader(dds::Topic* t, const std::vector<uint32_t>& dropped,
+                                                    const char* profile) {
+  std::string expr;
+  for (auto k : dropped) expr += (expr.empty() ? "" : ",") + std::to_string(k);
+  // One filtered topic per topic and participant (a participant has one reader per input).
+  const std::string name = t->get_name() + "|" + key_filter_class;
+  auto it = filtered_.find(name);
+  dds::ContentFilteredTopic* cft = nullptr;
+  if (it != filtered_.end()) {
+    cft = it->second;
+    if (cft->set_filter_expression(expr, {}) != ReturnCode_t::RETCODE_OK)
+      throw DdsError("cannot set the key filter '" + expr + "' on " + t->get_name());
+  } else {
+    cft = participant_->create_contentfilteredtopic(name, t, expr, {}, key_filter_class);
+    if (!cft) throw DdsError("cannot create the key-filtered topic " + name + " (filter '" + expr + "')");
+    filtered_[name] = cft;
+  }
+  auto* r = subscriber_->create_datareader_with_profile(cft, profile);
+  if (!r && secure_) {
+    throw DdsError("DDS security refused a reader for " + t->get_name() + ": the permissions of '" + name_ +
+                   "' do not allow subscribing to it");
+  }
+  if (!r) throw DdsError("cannot create a key-filtered reader for " + t->get_name() + " with profile " + profile);
   return r;
 }
 

@@ -5,6 +5,7 @@
 
 #include <cstdlib>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -82,6 +83,7 @@ class DdsRuntime {
   int run_loop();
   void attach_reader(dds::DataReader* r, bool control = false);
   void connect_ports();
+  std::vector<uint32_t> dropped_keys(const char* topic, const std::vector<uint32_t>& expected) const;
   void drain();
   void take_joins();
   void note(const char* topic, const lockstep::Verdict& v);
@@ -132,13 +134,30 @@ void DdsRuntime::attach_reader(dds::DataReader* r, bool control) {
   read_conditions_.emplace_back(r, cond);
 }
 
+// The keys of a topic the scenario has and this participant does not wait for: its
+// reader is not sent them (a key filter, idl/PROTOCOL.md "Key filters"). Nothing is
+// dropped for an input that waits for no key (it takes whatever comes: the recorder's
+// DockingEvent) or for a topic whose keys the scenario does not fix; keys outside the
+// scenario are never dropped, so that the reader still refuses and counts them.
+std::vector<uint32_t> DdsRuntime::dropped_keys(const char* topic, const std::vector<uint32_t>& expected) const {
+  std::vector<uint32_t> d;
+  if (expected.empty() || std::getenv("AAR_NO_KEY_FILTER")) return d;
+  const auto all = lockstep::scenario_keys(sc_, topic);
+  if (!all) return d;
+  for (uint32_t k : *all)
+    if (std::find(expected.begin(), expected.end(), k) == expected.end() &&
+        std::find(d.begin(), d.end(), k) == d.end())
+      d.push_back(k);
+  return d;
+}
+
 // A reader per declared input (its samples drained into the core's store), a writer per
 // declared output (the core's flush writes through it).
 void DdsRuntime::connect_ports() {
   for_each_data_topic([&](auto tag) {
     using T = typename decltype(tag)::type;
     if (auto* in = ports_.find_input<T>()) {
-      dds::DataReader* r = dds_.reader<T>();
+      dds::DataReader* r = dds_.reader_without<T>(dropped_keys(TopicTraits<T>::name, in->expected()));
       attach_reader(r);
       drains_.push_back([this, r, in] {
         takes_ += take_all<T>(r, [&](const T& s, const dds::SampleInfo& info) {
@@ -147,8 +166,26 @@ void DdsRuntime::connect_ports() {
       });
     }
     if (auto* out = ports_.find_output<T>()) {
-      dds::DataWriter* w = dds_.writer<T>();
-      out->add_sink([this, w](T& s) {
+      // One writer per key declared: a writer's samples are then either all of interest to
+      // a key-filtered reader or none, so the filter leaves no holes in a reader's sequence
+      // numbers (Fast DDS 2.9 announces every hole with a GAP and a heartbeat that the reader
+      // must acknowledge). A replay (any key) has one writer for all.
+      std::map<uint32_t, dds::DataWriter*> writers;
+      dds::DataWriter* any = nullptr;
+      if (out->any_key() || out->produced().size() == 1) {
+        any = dds_.writer<T>();
+      } else {
+        for (uint32_t k : out->produced()) writers[k] = dds_.writer<T>();
+      }
+      out->add_sink([this, any, writers](T& s) {
+        dds::DataWriter* w = any;
+        if (!w) {
+          auto it = writers.find(TopicTraits<T>::key(s));
+          if (it == writers.end())
+            throw DdsError(std::string("no writer for ") + TopicTraits<T>::name + " key " +
+                           std::to_string(TopicTraits<T>::key(s)) + " (not declared with produces())");
+          w = it->second;
+        }
         const auto t0 = Clock::now();
         write_sample(w, s);
         write_s_ += seconds(Clock::now() - t0);
@@ -521,7 +558,7 @@ void DdsRuntime::log_profile(int64_t steps) {
   f << "{\"steps\": " << steps << ", \"model_us\": " << model / n * 1e6 << ", \"write_us\": " << write_s_ / n * 1e6
     << ", \"samples_per_step\": " << writes_ / n << ", \"take_us\": " << take_s_ / n * 1e6 << ", \"received_per_step\": " << takes_ / n
     << ", \"stepdone_us\": " << report_s_ / n * 1e6 << ", \"wait_us\": " << wait_s_ / n * 1e6
-    << ", \"wakeups_per_step\": " << wakeups_ / n << ", \"other_us\": " << other / n * 1e6
+    << ", \"wakeups_per_step\": " << wakeups_ / n  << ", \"other_us\": " << other / n * 1e6
     << ", \"wall_us\": " << total / n * 1e6 << "}\n";
 }
 

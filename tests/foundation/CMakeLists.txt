@@ -40,3 +40,9 @@ target_include_directories(aar_owners_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(aar_owners_tests PRIVATE AAR_TEST_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 add_dependencies(aar_owners_tests aar_time_master aar_test_participant aar_security_rogue)
 gtest_discover_tests(aar_owners_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS foundation RUN_SERIAL TRUE)
+
+# Key filters over real Fast DDS (idl/PROTOCOL.md "Key filters"): participants in one
+# process. Domains 86-87.
+add_executable(aar_key_filter_tests test_key_filter.cpp)
+target_link_libraries(aar_key_filter_tests PRIVATE aar_common GTest::gtest_main)
+gtest_discover_tests(aar_key_filter_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 LABELS foundation)

@@ -11,12 +11,14 @@
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/ContentFilteredTopic.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include <array>
 #include <map>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -89,6 +91,21 @@ struct Security {
 /// (run_node; idl/PROTOCOL.md "Secure start").
 Security security_for(const Scenario& sc, const std::string& name, std::shared_ptr<spdlog::logger> log = nullptr);
 
+/// Name of aarsim's content filter class ("Key filters" in idl/PROTOCOL.md): the filter
+/// expression is the comma-separated list of keys (TopicTraits<T>::key, decimal) whose
+/// samples the reader is not sent; every other sample passes, also one that cannot be
+/// parsed (the reader's own checks refuse it then).
+constexpr const char* key_filter_class = "AAR_KEYS";
+
+/// The key of a serialized sample of type `type_name` (a scoped IDL name), read from its
+/// CDR payload (encapsulation, Stamp header, then the key fields: every aarsim type puts
+/// its key right after the header); nullopt when the payload is too short or not CDR.
+std::optional<uint32_t> payload_key(const std::string& type_name, const unsigned char* data, size_t length);
+
+/// The keys listed in a key filter expression ("1,2,65537"); throws DdsError naming the
+/// expression when it is not such a list.
+std::vector<uint32_t> parse_key_filter(const std::string& expression);
+
 class Participant {
  public:
   /// Loads the profile file (once per process) and creates a participant on `domain`;
@@ -109,6 +126,17 @@ class Participant {
   template <class T>
   dds::DataReader* reader(const char* profile = qos::data_reader) {
     return create_reader(topic<T>(), profile);
+  }
+  /// A reader of a keyed data topic that is not sent the samples of `dropped` keys
+  /// (TopicTraits<T>::key): a content-filtered topic of the filter class
+  /// aar::key_filter_class, which every aarsim participant registers, so that the
+  /// writers filter (writer-side: the sample never leaves the writer for this reader);
+  /// samples of other vendors' writers are filtered on arrival. Empty `dropped`: a plain
+  /// reader. idl/PROTOCOL.md "Key filters".
+  template <class T>
+  dds::DataReader* reader_without(const std::vector<uint32_t>& dropped, const char* profile = qos::data_reader) {
+    if (dropped.empty()) return reader<T>(profile);
+    return create_filtered_reader(topic<T>(), dropped, profile);
   }
   template <class T>
   dds::Topic* topic() {
@@ -140,6 +168,7 @@ class Participant {
   dds::Topic* topic_impl(const std::string& name, const std::function<dds::TopicDataType*()>& make);
   dds::DataWriter* create_writer(dds::Topic* t, const char* profile);
   dds::DataReader* create_reader(dds::Topic* t, const char* profile);
+  dds::DataReader* create_filtered_reader(dds::Topic* t, const std::vector<uint32_t>& dropped, const char* profile);
   dds::DomainParticipant* participant_ = nullptr;
   class Listener;
   std::unique_ptr<Listener> listener_;
@@ -148,6 +177,7 @@ class Participant {
   dds::Publisher* publisher_ = nullptr;
   dds::Subscriber* subscriber_ = nullptr;
   std::map<std::string, dds::Topic*> topics_;
+  std::map<std::string, dds::ContentFilteredTopic*> filtered_;
   std::vector<dds::TypeSupport> types_;
 };
 
