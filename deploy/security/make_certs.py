@@ -54,7 +54,9 @@ ROLES = {
     "receiver": (LOCKSTEP_PUB + ["aar/ReceiverState"],
                  LOCKSTEP_SUB + ["aar/WindSample", "aar/GuidanceCommand", "aar/DrogueState"]),
     "sensor": (LOCKSTEP_PUB + ["aar/RelativeMeasurement"], LOCKSTEP_SUB + ["aar/DrogueState", "aar/ReceiverState"]),
-    "guidance": (LOCKSTEP_PUB + ["aar/GuidanceCommand", "aar/DockingEvent"], LOCKSTEP_SUB + ["aar/RelativeMeasurement"]),
+    # The guidance reads its receiver's state too (the envelope check, issue 16).
+    "guidance": (LOCKSTEP_PUB + ["aar/GuidanceCommand", "aar/DockingEvent"],
+                 LOCKSTEP_SUB + ["aar/RelativeMeasurement", "aar/ReceiverState"]),
     "test": (LOCKSTEP_PUB + ["aar/TestSignal"], LOCKSTEP_SUB + ["aar/TestSignal"]),
     # The recorder reads everything (its side participant too), writes only the lockstep replies.
     "recorder": (LOCKSTEP_PUB, ["aar/*"]),

@@ -122,7 +122,7 @@ function placeCamera() {
   const o = origin();
   const at = d && ok(d.p) ? toV(d.p).sub(o) : new THREE.Vector3();
   const rp = r ? toV(r.p).sub(o) : at.clone().add(new THREE.Vector3(-10, 0, 0));
-  if (state.camera === 'behind') camera.position.copy(rp).add(new THREE.Vector3(-14, 3.5, 0));
+  if (state.camera === 'behind') camera.position.copy(rp).add(new THREE.Vector3(-20, 4, 3));
   else if (state.camera === 'side') camera.position.copy(at.clone().add(rp).multiplyScalar(0.5)).add(new THREE.Vector3(0, 2, 28));
   else camera.position.copy(at.clone().add(rp).multiplyScalar(0.5)).add(new THREE.Vector3(0, 40, 0.01));
   controls.target.copy(at.clone().add(rp).multiplyScalar(0.5));
