@@ -61,6 +61,11 @@ class DdsRuntime {
   ~DdsRuntime() {
     // Detach and delete the read conditions before the readers go (Debian's Fast DDS
     // asserts on readers deleted with read conditions left).
+    for (auto& [in, ws] : input_waits_) {
+      dds::ConditionSeq attached;
+      ws->get_conditions(attached);
+      for (auto* c : attached) ws->detach_condition(*c);
+    }
     for (auto& [reader, cond] : read_conditions_) {
       waitset_.detach_condition(*cond);
       if (reader == tick_reader_) tick_waitset_.detach_condition(*cond);
@@ -81,7 +86,8 @@ class DdsRuntime {
 
  private:
   int run_loop();
-  void attach_reader(dds::DataReader* r, bool control = false);
+  dds::ReadCondition* attach_reader(dds::DataReader* r, bool control = false);
+  dds::WaitSet& wait_target();
   void connect_ports();
   std::vector<uint32_t> dropped_keys(const char* topic, const std::vector<uint32_t>& expected) const;
   void drain();
@@ -110,6 +116,10 @@ class DdsRuntime {
   dds::WaitSet waitset_;       // control and input readers
   dds::WaitSet tick_waitset_;  // the Tick reader only
   std::vector<std::pair<dds::DataReader*, dds::ReadCondition*>> read_conditions_;
+  // Per input: a WaitSet of its reader and the control readers (Tick, Join). A granted
+  // step that waits for inputs waits on the first input still incomplete only: samples of
+  // the others stay in their readers and are drained with it (no wake-up per sample).
+  std::vector<std::pair<const detail::InputBase*, std::unique_ptr<dds::WaitSet>>> input_waits_;
   dds::DataReader* tick_reader_ = nullptr;
   dds::DataReader* join_reader_ = nullptr;
   std::map<lockstep::WriterId, msg::Tick> unchecked_ticks_;  // Ticks of this run by writer, not yet checked
@@ -119,11 +129,11 @@ class DdsRuntime {
   // Profile of steps 0 .. end - 1 [s]: in the step call (model + writes), DDS writes,
   // draining inputs, writing StepDone, waiting on the WaitSet (before INIT counted apart).
   double step_s_ = 0.0, write_s_ = 0.0, take_s_ = 0.0, report_s_ = 0.0, wait_s_ = 0.0, wait_start_s_ = 0.0;
-  uint64_t writes_ = 0, wakeups_ = 0, takes_ = 0;
+  uint64_t writes_ = 0, wakeups_ = 0, takes_ = 0, idle_wakeups_ = 0;
   Clock::time_point t_first_step_ = Clock::now();
 };
 
-void DdsRuntime::attach_reader(dds::DataReader* r, bool control) {
+dds::ReadCondition* DdsRuntime::attach_reader(dds::DataReader* r, bool control) {
   // A ReadCondition on any sample state is level-triggered: it stays true while the
   // reader holds samples, so no wake-up is lost between a take() and the next wait()
   // (a data_available StatusCondition can be reset by a take that raced a new sample).
@@ -132,6 +142,19 @@ void DdsRuntime::attach_reader(dds::DataReader* r, bool control) {
   waitset_.attach_condition(*cond);
   if (control) tick_waitset_.attach_condition(*cond);
   read_conditions_.emplace_back(r, cond);
+  return cond;
+}
+
+// What to wait on: before a grant, the Tick (and Join) readers only; while a granted step
+// waits for its inputs, the first input that is not complete for it (with Tick and Join).
+dds::WaitSet& DdsRuntime::wait_target() {
+  if (!core_->granted()) return tick_waitset_;
+  static const bool wait_all = std::getenv("AAR_WAIT_ALL_INPUTS") != nullptr;  // for measurements (BENCH.md)
+  if (wait_all) return waitset_;
+  const auto k = static_cast<uint32_t>(core_->done_step());
+  for (auto& [in, ws] : input_waits_)
+    if (!in->complete(k, nullptr)) return *ws;
+  return waitset_;
 }
 
 // The keys of a topic the scenario has and this participant does not wait for: its
@@ -158,7 +181,12 @@ void DdsRuntime::connect_ports() {
     using T = typename decltype(tag)::type;
     if (auto* in = ports_.find_input<T>()) {
       dds::DataReader* r = dds_.reader_without<T>(dropped_keys(TopicTraits<T>::name, in->expected()));
-      attach_reader(r);
+      auto* cond = attach_reader(r);
+      auto ws = std::make_unique<dds::WaitSet>();
+      ws->attach_condition(*cond);
+      for (auto& [reader, c] : read_conditions_)
+        if (reader == tick_reader_ || reader == join_reader_) ws->attach_condition(*c);
+      input_waits_.emplace_back(in, std::move(ws));
       drains_.push_back([this, r, in] {
         takes_ += take_all<T>(r, [&](const T& s, const dds::SampleInfo& info) {
           note(TopicTraits<T>::name, core_->take(*in, s, writer_id(info)));
@@ -328,7 +356,8 @@ int DdsRuntime::run_loop() {
     // step waits for its inputs, wake for those too. One wake-up per step instead of one
     // per sample.
     const auto t_wait = Clock::now();
-    (core_->granted() ? waitset_ : tick_waitset_).wait(active, eprosima::fastrtps::Duration_t(0, 50'000'000));
+    wait_target().wait(active, eprosima::fastrtps::Duration_t(0, 50'000'000));
+    bool acted = false;  // a Tick acted on or a step taken after this wake-up
     (core_->initialized() ? wait_s_ : wait_start_s_) += seconds(Clock::now() - t_wait);
     ++wakeups_;
 
@@ -360,6 +389,7 @@ int DdsRuntime::run_loop() {
       newest_tick_.reset();
     }
     if (tick) {
+      acted = true;
       last_tick = Clock::now();
       seen_tick = true;
       const bool held = core_->initialized() && core_->done_step() > core_->limit();
@@ -426,7 +456,7 @@ int DdsRuntime::run_loop() {
       if (*k == 0) {  // the profile covers steps 0 .. end - 1
         t_first_step_ = Clock::now();
         write_s_ = take_s_ = wait_s_ = report_s_ = 0.0;
-        writes_ = wakeups_ = takes_ = 0;
+        writes_ = wakeups_ = takes_ = idle_wakeups_ = 0;
       }
       const auto t0 = Clock::now();
       std::string err = core_->call_step(*k);
@@ -437,10 +467,13 @@ int DdsRuntime::run_loop() {
         return wait_for_abort(exit_code::failed);
       }
       step_s_ += wall;
+      acted = true;
       if (auto r = core_->stepped(*k, wall)) send(*r);
       waiting_since = Clock::now();
       warned_waiting = false;
     }
+
+    if (!acted) ++idle_wakeups_;
 
     // 4. Is the master still there?
     const double silent = seconds(Clock::now() - last_tick);
@@ -550,15 +583,15 @@ void DdsRuntime::log_profile(int64_t steps) {
   const double total = seconds(Clock::now() - t_first_step_);
   const double other = std::max(0.0, total - step_s_ - take_s_ - wait_s_ - report_s_);
   log_->info("profile per step over {} steps: model {:.1f} us, DDS writes {:.1f} us ({:.2f} samples), DDS takes "
-             "{:.1f} us ({:.2f} samples), StepDone {:.1f} us, waiting {:.1f} us ({:.2f} wake-ups), other {:.1f} us; wall {:.1f} us",
+             "{:.1f} us ({:.2f} samples), StepDone {:.1f} us, waiting {:.1f} us ({:.2f} wake-ups, {:.2f} of them idle), other {:.1f} us; wall {:.1f} us",
              steps, model / n * 1e6, write_s_ / n * 1e6, writes_ / n, take_s_ / n * 1e6, takes_ / n, report_s_ / n * 1e6,
-             wait_s_ / n * 1e6, wakeups_ / n, other / n * 1e6, total / n * 1e6);
+             wait_s_ / n * 1e6, wakeups_ / n, idle_wakeups_ / n, other / n * 1e6, total / n * 1e6);
   if (run_dir_.empty()) return;
   std::ofstream f(run_dir_ / (self_.name + "_profile.json"));
   f << "{\"steps\": " << steps << ", \"model_us\": " << model / n * 1e6 << ", \"write_us\": " << write_s_ / n * 1e6
     << ", \"samples_per_step\": " << writes_ / n << ", \"take_us\": " << take_s_ / n * 1e6 << ", \"received_per_step\": " << takes_ / n
     << ", \"stepdone_us\": " << report_s_ / n * 1e6 << ", \"wait_us\": " << wait_s_ / n * 1e6
-    << ", \"wakeups_per_step\": " << wakeups_ / n  << ", \"other_us\": " << other / n * 1e6
+    << ", \"wakeups_per_step\": " << wakeups_ / n << ", \"idle_wakeups_per_step\": " << idle_wakeups_ / n << ", \"other_us\": " << other / n * 1e6
     << ", \"wall_us\": " << total / n * 1e6 << "}\n";
 }
 

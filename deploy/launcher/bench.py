@@ -513,7 +513,8 @@ def _profiles(run_dir):
 
 PROFILE_COLUMNS = [("model_us", "model us"), ("write_us", "writes us"), ("samples_per_step", "written"),
                    ("take_us", "takes us"), ("received_per_step", "received"), ("stepdone_us", "StepDone us"),
-                   ("wait_us", "wait us"), ("wakeups_per_step", "wake-ups"), ("other_us", "other us"),
+                   ("wait_us", "wait us"), ("wakeups_per_step", "wake-ups"),
+                   ("idle_wakeups_per_step", "idle wake"), ("other_us", "other us"),
                    ("wall_us", "wall us")]
 
 
