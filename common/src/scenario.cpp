@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -37,6 +38,7 @@ const char* type_name(Type t) {
     case Type::Vec3: return "a list of three numbers";
     case Type::FloatList: return "a list of numbers";
     case Type::Seed: return "an unsigned 64-bit integer";
+    case Type::Mapping: return "a map of names to values";
   }
   return "?";
 }
@@ -148,6 +150,20 @@ class Validator {
           fail(apath, "must be an unsigned 64-bit integer" + line_of(n));
         }
         break;
+      case Type::Mapping: {
+        // Free names (an FMU's variables), each to one scalar; what the names and values
+        // mean is checked by the participant that reads them (aar-scenario --wiring).
+        if (!n.IsMap()) fail(apath, std::string("must be ") + type_name(p.type) + line_of(n));
+        std::set<std::string> seen;
+        for (auto it = n.begin(); it != n.end(); ++it) {
+          if (!it->first.IsScalar() || it->first.Scalar().empty()) fail(apath, "names must be non-empty strings" + line_of(it->first));
+          const std::string name = it->first.Scalar();
+          if (!seen.insert(name).second) fail(apath + "." + name, "appears twice" + line_of(it->first) + "; keep one");
+          if (!it->second.IsScalar() || it->second.Scalar().empty())
+            fail(apath + "." + name, "must be a single value (a number, true/false or a string)" + line_of(it->second));
+        }
+        break;
+      }
     }
   }
 
@@ -228,7 +244,19 @@ Scenario Scenario::load(const std::string& path) {
   if (!f) throw ScenarioError(path + ": cannot open the scenario file (does it exist?)");
   std::stringstream ss;
   ss << f.rdbuf();
-  return parse(ss.str(), path);
+  Scenario s = parse(ss.str(), path);
+  // FMU paths are relative to the scenario file; the effective scenario (written into the
+  // run folder) holds them absolute.
+  const auto base = std::filesystem::absolute(std::filesystem::path(path)).parent_path();
+  const YAML::Node& root = s.root_;
+  for (size_t i = 0; i < root["receivers"].size(); ++i)
+    for (const auto& place : schema::fmu_places()) {
+      const YAML::Node sec = root["receivers"][i][place];  // const lookups: nothing is inserted
+      if (!sec || !sec["fmu"]) continue;
+      const std::filesystem::path p = sec["fmu"].as<std::string>();
+      if (p.is_relative()) s.root_["receivers"][i][place]["fmu"] = (base / p).lexically_normal().string();
+    }
+  return s;
 }
 
 Scenario Scenario::parse(const std::string& text, const std::string& origin) {
@@ -389,9 +417,16 @@ void Scenario::build_roster() {
   add("atmosphere", "atmosphere", 0, "local");
   add("tanker", "tanker", 0, "local");
   for (auto id : receiver_ids()) {
+    const YAML::Node& root = root_;
+    const YAML::Node r = root["receivers"][receiver_index(id)];  // const lookups: nothing is inserted
+    // receivers[i].<place>.fmu set: an FMU participant (role fmu) in that service's place.
+    auto place = [&](const std::string& service) {
+      add(service + "-" + std::to_string(id), r[service]["fmu"] ? "fmu" : service, id, "local");
+      if (r[service]["fmu"]) roster_.back().place = service;
+    };
     add("receiver-" + std::to_string(id), "receiver", id, "local");
-    add("sensor-" + std::to_string(id), "sensor", id, "local");
-    add("guidance-" + std::to_string(id), "guidance", id, "local");
+    place("sensor");
+    place("guidance");
   }
   if (root_["run"]["recorder"].as<bool>()) add("recorder", "recorder", 0, "local");
   place_on_hosts(root_, origin_, roster_);

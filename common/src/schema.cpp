@@ -9,7 +9,7 @@ const std::vector<Param>& all() {
     std::vector<Param> v;
     for (auto f : {run_section, atmosphere_section, tanker_section, receivers_section,
                    sensor_section, guidance_section, participants_section, recorder_section,
-                   security_section, deployment_section}) {
+                   security_section, deployment_section, fmu_section}) {
       auto s = f();
       v.insert(v.end(), s.begin(), s.end());
     }

@@ -56,7 +56,7 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (schema) {
-    const char* names[] = {"section", "list", "float", "int", "bool", "string", "vec3", "float list", "seed"};
+    const char* names[] = {"section", "list", "float", "int", "bool", "string", "vec3", "float list", "seed", "mapping"};
     for (const auto& p : aar::schema::all()) {
       std::cout << p.path << "\t" << names[static_cast<int>(p.type)] << "\t" << p.default_value << "\t";
       if (p.type == aar::schema::Type::Float || p.type == aar::schema::Type::Int || p.type == aar::schema::Type::Vec3)
@@ -97,7 +97,7 @@ int main(int argc, char** argv) {
       j["drogues"] = sc.drogue_ids();
       for (const auto& e : sc.roster())
         j["roster"].push_back({{"index", e.index}, {"name", e.name}, {"role", e.role}, {"vehicle_id", e.vehicle_id},
-                               {"host", e.host}});
+                               {"host", e.host}, {"place", e.place}});
       std::cout << j.dump() << "\n";
     }
     return 0;

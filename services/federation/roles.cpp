@@ -1,6 +1,7 @@
 #include "roles.h"
 
 #include "../atmosphere/node.h"
+#include "../fmu/node.h"
 #include "../guidance/node.h"
 #include "../receiver/node.h"
 #include "../recorder/node.h"
@@ -19,6 +20,7 @@ std::map<std::string, NodeFactory> in_process_roles() {
       {"sensor", [] { return std::make_unique<sensor::SensorNode>(); }},
       {"guidance", [] { return std::make_unique<guidance::GuidanceNode>(); }},
       {"test", [] { return std::make_unique<test_participant::TestParticipantNode>(); }},
+      {"fmu", [] { return std::make_unique<fmu::FmuNode>(); }},
   };
 }
 

@@ -25,6 +25,7 @@ struct RosterEntry {
   std::string role;        // time_master, atmosphere, tanker, receiver, sensor, guidance, recorder, test
   uint16_t vehicle_id = 0; // receiver id or drogue id this participant serves (0: none)
   std::string host;        // host this participant runs on ("local" by default)
+  std::string place;       // role fmu: the service whose place it takes ("sensor", "guidance"); else ""
 };
 
 class Scenario {

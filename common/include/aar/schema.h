@@ -20,7 +20,8 @@ enum class Type {
   String,    // a string; `choices` restricts it when not empty
   Vec3,      // a list of three numbers
   FloatList, // a list of numbers
-  Seed       // an unsigned 64-bit integer; derived from the master seed when absent
+  Seed,      // an unsigned 64-bit integer; derived from the master seed when absent
+  Mapping    // a map of free names to scalars (an FMU's variables: services/fmu/README.md)
 };
 
 struct Param {
@@ -46,6 +47,10 @@ std::vector<Param> participants_section();// explicit roster for test federation
 std::vector<Param> recorder_section();    // recorder (schema_recorder.cpp)
 std::vector<Param> security_section();    // DDS Security (schema_security.cpp)
 std::vector<Param> deployment_section();  // placement of services on hosts (schema_deployment.cpp)
+std::vector<Param> fmu_section();         // receivers[].{sensor,guidance}.{fmu,inputs,outputs,parameters} (schema_fmu.cpp)
+
+/// The services whose place an FMU may take (receivers[].<place>.fmu): sensor, guidance.
+const std::vector<std::string>& fmu_places();
 
 /// Every declared parameter.
 const std::vector<Param>& all();
