@@ -150,6 +150,13 @@ def auto_duration(build, doc, attempts, tail_s, tmp_dir):
 def make_scenarios(build, c, out, attempts_override=None):
     """The grid [(strategy, turbulence, seed)] and one scenario file per run."""
     base = yaml.safe_load(c["base_path"].read_text())
+    # FMU paths (receivers[i].<place>.fmu) are relative to the scenario file; the runs'
+    # scenario files live elsewhere, so they get them absolute.
+    for r in base.get("receivers") or []:
+        for place in ("sensor", "guidance"):
+            sec = r.get(place) if isinstance(r, dict) else None
+            if isinstance(sec, dict) and isinstance(sec.get("fmu"), str) and not os.path.isabs(sec["fmu"]):
+                sec["fmu"] = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(c["base_path"])), sec["fmu"]))
     attempts = attempts_override or c.get("attempts")
     grid = [(s, t, seed) for s in c["strategies"] for t in c["turbulence"] for seed in c["seed_list"]]
     duration = None
