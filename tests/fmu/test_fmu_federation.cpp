@@ -231,6 +231,11 @@ TEST(FmuScenario, RefusalsBeforeAnythingStarts) {
        "not a finite number"},
       {"not-a-map", with([](YAML::Node& s) { s["inputs"] = "probe_x"; }),
        "key 'receivers[0].sensor.inputs': must be a map of names to values"},
+      {"other-key", with([](YAML::Node& s) { s["outputs"]["valid"] = "RelativeMeasurement[2].valid"; }),
+       "key 'receivers[0].sensor.outputs.valid': FMU 'aar_sensor_law.fmu': publishes RelativeMeasurement with key 2, "
+       "but this participant is in receiver 1's place (key 1)"},
+      {"no-outputs", with([](YAML::Node& s) { s.remove("outputs"); }),
+       "key 'receivers[0].sensor.outputs': FMU 'aar_sensor_law.fmu': no outputs are mapped"},
   };
   for (const auto& c : cases) {
     const Checked r = check(dir, c.name, c.text);
@@ -245,4 +250,20 @@ TEST(FmuScenario, RefusalsBeforeAnythingStarts) {
   EXPECT_NE(p.output().find("{\"host\":\"local\",\"index\":4,\"name\":\"sensor-1\",\"place\":\"sensor\",\"role\":\"fmu\""),
             std::string::npos)
       << p.output();
+  // The guidance's place: an FMU publishing GuidanceCommand (here the example FMU's
+  // outputs wired as a command, to check the place's wiring only; not flown).
+  YAML::Node sc = YAML::LoadFile(kSource + "/deploy/scenarios/default.yaml");
+  YAML::Node g;
+  g["fmu"] = kFmuDir + "/aar_sensor_law.fmu";
+  g["inputs"]["probe_x"] = "RelativeMeasurement.relative_d.x";
+  g["outputs"]["relative_x"] = "GuidanceCommand.probe_reference_d.x";
+  g["outputs"]["nav_probe_y"] = "GuidanceCommand.probe_reference_d.y";
+  sc["receivers"][0]["guidance"] = g;
+  YAML::Emitter e;
+  e << sc;
+  const auto gs = dir.write("guidance.yaml", e.c_str());
+  auto q = spawn({bin("aar-scenario"), gs, "--json"}, dir.str() + "/guidance.out");
+  ASSERT_EQ(q.wait(60), 0) << q.output();
+  EXPECT_NE(q.output().find("\"name\":\"guidance-1\",\"place\":\"guidance\",\"role\":\"fmu\""), std::string::npos)
+      << q.output();
 }
