@@ -19,7 +19,7 @@ gtest_discover_tests(aar_pacing_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 30
 # core, pinned by its lock file). Skipped (77) with the reason where Chromium, Node.js or
 # the npm packages are missing. DDS domains 204-209 (AAR_DOMAIN_RANGE of the launcher).
 if(TARGET aar_viewer AND TARGET aar_scenario AND TARGET aar_time_master AND TARGET aar_federation)
-  foreach(_m live recording refuse)
+  foreach(_m live recording refuse secure)
     add_test(NAME Viewer.${_m}
       COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_viewer.py ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR} ${_m})
     set_tests_properties(Viewer.${_m} PROPERTIES TIMEOUT 600 LABELS viewer SKIP_RETURN_CODE 77

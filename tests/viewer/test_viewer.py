@@ -8,6 +8,8 @@ launcher as `deploy/aar run --view` and `deploy/aar view` start them.
                                                   those of an unwatched run
   test_viewer.py SOURCE_DIR BUILD_DIR recording   a recording: pause, step, seek, play
   test_viewer.py SOURCE_DIR BUILD_DIR refuse      --view with --in-process is refused
+  test_viewer.py SOURCE_DIR BUILD_DIR secure      a secure run: the viewer's own read-only
+                                                  identity (deploy/aar certs) reads the run
 
 Exits 77 (ctest SKIP_RETURN_CODE) with the reason when Chromium, Node.js or the npm
 packages (deploy/aar setup) are missing. DDS domains 204-209.
@@ -39,7 +41,7 @@ def skip(why):
     sys.exit(77)
 
 
-def scenario(tmp, name, domain, extra_run="", recorder=False, duration=16):
+def scenario(tmp, name, domain, extra_run="", recorder=False, duration=16, extra=""):
     # The reduced receiver, a first attempt early (observe from 0.5 s): an attempt ends
     # inside the run, so the attempt panel changes.
     text = f"""name: {name}
@@ -50,7 +52,7 @@ tanker: {{speed_mps: 120, altitude_m: 3000, bow_wave: true, drogues: [{{id: 1}}]
 receivers:
   - {{id: 1, drogue: 1, model: reduced, maneuverability: high, start_d_m: [-6, 0, 0],
      guidance: {{strategy: 2, attempts: 2, initial_value: false, start_s: 0.5, observe_s: 1}}}}
-"""
+{extra}"""
     p = Path(tmp) / f"{name}.yaml"
     p.write_text(text)
     return p
@@ -110,12 +112,14 @@ def results_of(run_dir):
 
 def live(tmp):
     need_browser()
-    # 40 s at pace 1: time for the browser checks on a loaded machine.
+    # 40 s at pace 1: time for the browser checks on a loaded machine. The reference: the
+    # same scenario unpaced and unwatched, in-process (the same bits as the federation,
+    # tests/composition), so that it does not depend on six processes on a loaded machine.
     plain = scenario(tmp, "view-live", 204, duration=40)
     paced = scenario(tmp, "view-live", 205, ", pace: 1", duration=40)
     ref = Path(tmp) / "ref"
     with open(Path(tmp) / "ref.out", "w") as o:
-        code = launcher(["run", str(plain), "--out", str(ref), "--no-plots", "--quiet"], o).wait(300)
+        code = launcher(["run", str(plain), "--in-process", "--out", str(ref), "--no-plots", "--quiet"], o).wait(300)
     check(code == 0, f"the unwatched run completed (exit {code})")
     run = Path(tmp) / "viewed"
     log = Path(tmp) / "viewed.out"
@@ -124,7 +128,8 @@ def live(tmp):
     # on a loaded machine, is not spent of the run.
     b = subprocess.Popen(["node", str(CHECK), "live", str(run / "viewer.json"), str(run)], stdout=subprocess.PIPE,
                          stderr=subprocess.PIPE, text=True)
-    time.sleep(2)
+    ready = b.stderr.readline()  # "READY" once Chromium is up (or "" if it could not start)
+    check(ready.strip() == "READY" or b.poll() is not None, f"the browser started ({ready.strip()})")
     with open(log, "w") as o:
         p = launcher(["run", str(paced), "--view", "--out", str(run), "--no-plots"], o)
         check(wait_for(run / "viewer.json", 60, p), "the viewer serves (viewer.json)")
@@ -182,10 +187,31 @@ def refuse(tmp):
     check(not (Path(tmp) / "r" / "run.jsonl").exists(), "nothing ran")
 
 
+def secure(tmp):
+    if not shutil.which("openssl"):
+        skip("no openssl (Debian package openssl)")
+    material = Path(tmp) / "certs"
+    scen = scenario(tmp, "view-secure", 208, duration=8, extra=f"security: {{enabled: true, dir: {material}}}\n")
+    r = subprocess.run(["/usr/bin/python3", str(SRC / "deploy" / "security" / "make_certs.py"), str(material),
+                        "--scenario", str(scen), "--build", str(BUILD)], capture_output=True, text=True)
+    check(r.returncode == 0, f"deploy/aar certs: {r.stdout.strip()} {r.stderr.strip()}")
+    perm = (material / "participants" / "viewer" / "permissions.xml").read_text()
+    check("<subscribe>" in perm and "<publish>" not in perm, "the viewer's permissions: subscribe only")
+    run = Path(tmp) / "sec"
+    with open(Path(tmp) / "sec.out", "w") as o:
+        code = launcher(["run", str(scen), "--view", "--out", str(run), "--no-plots", "--quiet"], o).wait(300)
+    print((Path(tmp) / "sec.out").read_text()[-1500:])
+    check(code == 0, f"the secure run with a viewer completed (exit {code})")
+    log = (run / "viewer.log").read_text() if (run / "viewer.log").exists() else ""
+    import re
+    m = re.search(r"stopped: (\d+) samples taken", log)
+    check(m is not None and int(m.group(1)) > 0, f"the viewer read the secure run: {m.group(0) if m else log[-800:]}")
+
+
 def main():
     tmp = tempfile.mkdtemp(prefix=f"aar-test-viewer-{MODE}-")
     try:
-        {"live": live, "recording": recording, "refuse": refuse}[MODE](tmp)
+        {"live": live, "recording": recording, "refuse": refuse, "secure": secure}[MODE](tmp)
     finally:
         if failures or os.environ.get("AAR_KEEP_TEST_DIRS"):
             print(f"test folder kept: {tmp}")

@@ -65,6 +65,7 @@ async function main() {
   page.on('pageerror', (e) => errors.push(String(e)));
   let target = url;
   if (!/^http/.test(url)) {  // the viewer's viewer.json, once it is written
+    process.stderr.write('READY\n');  // the browser is up: the test may start the run
     const w0 = Date.now();
     while (!fs.existsSync(url) && Date.now() - w0 < 120000) await sleep(50);
     target = JSON.parse(fs.readFileSync(url, 'utf8')).url;

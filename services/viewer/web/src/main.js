@@ -219,16 +219,30 @@ function panel(f) {
     const last = r.last ? `last: #${r.last.attempt} dR = ${fmt(r.last.dR)} m ${r.last.success ? 'OK' : r.last.aborted ? 'ABORTED' : 'miss'}` : 'last: -';
     return `receiver ${r.id}: attempt ${r.attempt ?? '-'}  phase ${r.phase ?? '-'}${r.lost ? '  LOST' : ''}\n  ${last}`;
   });
-  const html = lines.map((l, i) => `<div class="rcv" style="color:#${receiver(f.receivers[i].id).color.toString(16).padStart(6, '0')}">${l}</div>`).join('');
+  const html = lines.map((l, i) => {
+    const id = f.receivers[i].id;
+    const mark = f.receivers.length > 1 && id === chartReceiver(f) ? ' (chart)' : '';
+    return `<div class="rcv" data-rcv="${id}" style="cursor:pointer;color:#${receiver(id).color.toString(16).padStart(6, '0')}">${l}${mark}</div>`;
+  }).join('');
   if (box.innerHTML !== html) box.innerHTML = html;
   state.attemptText = lines.join('\n');
 }
 
-// Strip chart: y and z of the first receiver's probe-drogue error over the last 20 s.
+// Strip chart: y and z of one receiver's probe-drogue error over the last 20 s (the
+// first one, or the one clicked in the panel).
 const chart = document.getElementById('chart');
 const cx = chart.getContext('2d');
+document.getElementById('receivers').addEventListener('click', (e) => {
+  const el = e.target.closest('[data-rcv]');
+  if (el) state.chartFor = Number(el.dataset.rcv);
+});
+function chartReceiver(f) {
+  const r = f.receivers.find((x) => x.id === state.chartFor && x.err_d) || f.receivers.find((x) => x.err_d);
+  return r ? r.id : null;
+}
 function strip(f) {
-  const r = f.receivers.find((x) => x.err_d);
+  const id = chartReceiver(f);
+  const r = f.receivers.find((x) => x.id === id);
   if (!r) return;
   if (state.historyFor !== r.id || (state.history.length && f.t < state.history[state.history.length - 1].t)) {
     state.history = [];
