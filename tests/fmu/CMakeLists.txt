@@ -20,7 +20,7 @@ aar_pack_fmu(NAME aar_sensor_law_me MODEL_DESCRIPTION ${CMAKE_CURRENT_BINARY_DIR
 aar_pack_fmu(NAME aar_sensor_law_nobin MODEL_DESCRIPTION ${_md} NO_BINARY)
 aar_pack_fmu(NAME aar_sensor_law_once MODEL_DESCRIPTION ${CMAKE_CURRENT_BINARY_DIR}/md_once.xml)
 aar_pack_fmu(NAME aar_sensor_law_fmi3 MODEL_DESCRIPTION ${CMAKE_CURRENT_BINARY_DIR}/md_fmi3.xml)
-set(_fmus fmu_aar_sensor_law fmu_aar_sensor_law_me fmu_aar_sensor_law_nobin fmu_aar_sensor_law_once fmu_aar_sensor_law_fmi3)
+set(_fmus fmu_aar_sensor_law fmu_aar_standby_law fmu_aar_sensor_law_me fmu_aar_sensor_law_nobin fmu_aar_sensor_law_once fmu_aar_sensor_law_fmi3)
 
 # The importer on its own (no DDS): model description, archive, mapping checks, and the
 # example FMU stepped against the native sensor model.

@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include <sstream>
+
 #include "federation_util.h"
 
 using aar::test::bin;
@@ -266,4 +268,41 @@ TEST(FmuScenario, RefusalsBeforeAnythingStarts) {
   ASSERT_EQ(q.wait(60), 0) << q.output();
   EXPECT_NE(q.output().find("\"name\":\"guidance-1\",\"place\":\"guidance\",\"role\":\"fmu\""), std::string::npos)
       << q.output();
+}
+
+// An FMU in the guidance's place flies: the example standby law (deploy/examples/fmu/
+// guidance-fmu.yaml) brings the reduced receiver's probe from 8 m to 5 m behind the
+// drogue and holds it there; the guidance's own files are not written.
+TEST(FmuFederation, GuidanceFmuFliesTheReceiverToStandby) {
+  TempDir dir("fmu-guidance");
+  YAML::Node sc = YAML::LoadFile(kSource + "/deploy/examples/fmu/guidance-fmu.yaml");
+  sc["receivers"][0]["guidance"]["fmu"] = kFmuDir + "/aar_standby_law.fmu";
+  YAML::Emitter e;
+  e << sc;
+  const auto scen = dir.write("s.yaml", e.c_str());
+  const std::string run = dir.str() + "/run";
+  ASSERT_EQ(in_process(scen, run, run + ".out"), 0) << read_file(run + ".out");
+  // truth-1.csv (the native sensor): t, probe xyz, drogue xyz in the drogue frame.
+  std::istringstream in(read_file(run + "/truth-1.csv"));
+  std::string line, last, first;
+  std::getline(in, line);
+  std::getline(in, first);
+  while (std::getline(in, line)) last = line;
+  auto cols = [](const std::string& l) {
+    std::vector<double> v;
+    std::stringstream ss(l);
+    std::string c;
+    while (std::getline(ss, c, ',')) v.push_back(std::stod(c));
+    return v;
+  };
+  const auto a = cols(first), b = cols(last);
+  ASSERT_EQ(b.size(), 7u);
+  EXPECT_NEAR(a[1], -8.0, 0.2) << first;  // starts 8 m behind the drogue
+  EXPECT_NEAR(b[0], 30.0, 0.02) << last;
+  EXPECT_NEAR(b[1], -5.0, 0.5) << last;   // 9 time constants later: at standby (turbulence: +-0.5 m)
+  EXPECT_NEAR(b[2], 0.0, 0.5) << last;
+  EXPECT_NEAR(b[3], 0.0, 0.5) << last;
+  EXPECT_FALSE(std::filesystem::exists(run + "/history-1.csv"));
+  EXPECT_FALSE(std::filesystem::exists(run + "/events-1.jsonl"));
+  EXPECT_EQ(read_file(run + "/receiver-1.log").find("GuidanceCommand refused"), std::string::npos);
 }
