@@ -41,3 +41,8 @@ if(TARGET aar_federation AND TARGET aar_fmu)
     aar_tanker aar_receiver_exe aar_guidance aar_sensor)
   gtest_discover_tests(test_fmu_federation DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 400 LABELS fmu)
 endif()
+# Through the launcher (deploy/launcher/aarsim.py run): refusal before start, a flight.
+if(TARGET aar_federation AND TARGET aar_fmu)
+  add_test(NAME FmuLauncher COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_launcher.py ${CMAKE_BINARY_DIR})
+  set_tests_properties(FmuLauncher PROPERTIES TIMEOUT 600 LABELS fmu)
+endif()
