@@ -45,7 +45,9 @@
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
-      <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod></times>
+      <!-- 0.5 s, not 50 ms: a writer heartbeats every matched reader while any sample is
+           unacknowledged, i.e. always in a run, and every reader answers (idl/PROTOCOL.md "QoS"). -->
+      <times><heartbeatPeriod><sec>0</sec><nanosec>500000000</nanosec></heartbeatPeriod></times>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_writer>
     <data_reader profile_name="aar_data_reader">
