@@ -580,6 +580,11 @@ def federation_bench(build, repeats=3, duration=None, window=8, scenario=DEFAULT
                 extra["duration_s"] = float(duration)
             if w:
                 extra["window_steps"] = int(w)
+            elif not inproc and schema_has(build, "run.window_steps"):
+                # Strict lockstep for the W = 1 column even where the scenario ships a
+                # window (default.yaml: 8); before 2026-12-18 this column ran the
+                # scenario's own W. The in-process run keeps the scenario's (same bits).
+                extra["window_steps"] = 1
             scen[label] = _scenario_with(scenario, Path(d) / f"{label.replace(' ', '-').replace('=', '')}.yaml",
                                          extra)
         for rep in range(repeats):
