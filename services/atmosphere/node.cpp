@@ -115,10 +115,27 @@ void AtmosphereNode::configure(NodeContext& ctx) {
 }
 
 msg::WindPoint AtmosphereNode::point(double t, const Eigen::Vector3d& p, const TankerPose& tk,
-                                     bool rates, const char* topic, uint16_t id, uint32_t k) {
+                                     bool rates, const char* topic, uint16_t id, uint32_t k,
+                                     NodeContext* outside_ok) {
   PointAir a;
   try {
     a = model_->at(t, p, tk, rates);
+  } catch (const std::out_of_range& e) {
+    // A receiver kilometres from the tanker (one that departed and flew on, its guidance
+    // having stopped: issue of the envelope) is outside the frozen turbulence field, which
+    // covers history_m behind the most forward point. Its air is then ISA + prevailing
+    // wind + gust + wake without turbulence, said once; the drogues never leave the field.
+    if (!outside_ok) throw InputError(where(topic, id, k) + ": cannot evaluate the air at " + fmt3(p) + ": " + e.what());
+    if (outside_field_.emplace(id, t).second)
+      outside_ok->log().warn("atmosphere: receiver {} at {} (t = {:.3f} s) is outside the turbulence field ({}); "
+                             "its air from now on has no turbulence while it stays outside (a receiver this far "
+                             "from the tanker has left the experiment: see its guidance's departure)",
+                             id, fmt3(p), t, e.what());
+    try {
+      a = model_->at(t, p, tk, rates, /*with_turbulence=*/false);
+    } catch (const std::exception& e2) {
+      throw InputError(where(topic, id, k) + ": cannot evaluate the air at " + fmt3(p) + ": " + e2.what());
+    }
   } catch (const std::exception& e) {
     throw InputError(where(topic, id, k) + ": cannot evaluate the air at " + fmt3(p) + ": " + e.what());
   }
@@ -247,7 +264,7 @@ void AtmosphereNode::step(NodeContext& ctx, const StepInfo& s) {
     msg::WindSample ws;
     ws.kind(msg::BODY_RECEIVER);
     ws.body_id(id);
-    ws.points().push_back(point(t1, p + v * dt, tk, true, rtp, id, s.k));
+    ws.points().push_back(point(t1, p + v * dt, tk, true, rtp, id, s.k, &ctx));
     out_->write(ws);
   }
   ++steps_;
@@ -268,7 +285,14 @@ void AtmosphereNode::finish(NodeContext& ctx, bool completed) {
     << "  \"wake_circulation_m2ps\": " << last_gamma_ << ",\n"
     << "  \"wake_scale\": " << c.wake.scale << ",\n"
     << "  \"steps\": " << steps_ << ",\n  \"completed\": " << (completed ? "true" : "false") << ",\n"
-    << "  \"unknown_bodies_ignored\": " << warned_.size() << "\n}\n";
+    << "  \"unknown_bodies_ignored\": " << warned_.size() << ",\n"
+    << "  \"receivers_outside_field\": [";
+  bool first = true;
+  for (const auto& [rid, t0] : outside_field_) {
+    f << (first ? "" : ", ") << "{\"id\": " << rid << ", \"t_s\": " << t0 << "}";
+    first = false;
+  }
+  f << "]\n}\n";
 }
 
 }  // namespace aar::atmosphere

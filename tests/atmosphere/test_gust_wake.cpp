@@ -102,3 +102,25 @@ TEST(Wake, ModelScalesAndUsesTankerRelativePosition) {
   EXPECT_NEAR((m.at(10.0, p, tk, false).wind_ned - expect).norm(), 0.0, 1e-12);
   EXPECT_GT(expect.z(), 0.1);  // a visible downwash at the drogue
 }
+
+TEST(AtmosphereModel, PointOutsideTheFieldIsRefusedWithTurbulenceAndHasTheRestWithout) {
+  // GIVEN light turbulence, a tanker at 120 m/s and a field generated up to 3000 m north;
+  // WHEN a point 6 km behind the most forward point is asked for (beyond history_m = 5000 m,
+  // a receiver that departed and fell behind): THEN with turbulence it is refused
+  // (std::out_of_range), and without it the air is prevailing wind + gust + wake, exactly.
+  aar::atmosphere::AtmosphereConfig c;
+  c.level = aar::atmosphere::TurbulenceLevel::P1e2;
+  c.prevailing_ned = {1.0, -2.0, 0.5};
+  c.wake.enabled = true;
+  aar::atmosphere::AtmosphereModel m(c);
+  aar::atmosphere::TankerPose tk;
+  tk.p_ned = {3000.0, 0.0, -3000.0};
+  (void)m.at(0.0, Eigen::Vector3d(3000.0, 0.0, -3000.0), tk, true);
+  const Eigen::Vector3d far(-3000.0, 40.0, -3400.0);
+  EXPECT_THROW((void)m.at(0.0, far, tk, true), std::out_of_range);
+  const aar::atmosphere::PointAir a = m.at(0.0, far, tk, true, /*with_turbulence=*/false);
+  const Eigen::Vector3d expect = c.prevailing_ned + m.gust(0.0, far) + m.wake(far, tk);
+  EXPECT_EQ(a.wind_ned, expect);
+  EXPECT_EQ(a.turb_rates, Eigen::Vector3d::Zero());
+  EXPECT_GT(a.density, 0.0);
+}

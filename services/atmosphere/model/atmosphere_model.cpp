@@ -48,13 +48,13 @@ Eigen::Vector3d AtmosphereModel::wake(const Eigen::Vector3d& p, const TankerPose
 }
 
 PointAir AtmosphereModel::at(double t, const Eigen::Vector3d& p, const TankerPose& tk,
-                             bool want_rates) {
+                             bool want_rates, bool with_turbulence) {
   const aar::physics::IsaState s = aar::physics::isa(-p.z());
   PointAir out;
   out.density = s.density;
   out.temperature = s.temperature;
   out.speed_of_sound = s.speed_of_sound;
-  const TurbulenceSample turb = turbulence(t, p);
+  const TurbulenceSample turb = with_turbulence ? turbulence(t, p) : TurbulenceSample{};
   out.wind_ned = cfg_.prevailing_ned + gust(t, p) + turb.uvw + wake(p, tk);
   if (want_rates && cfg_.rates) out.turb_rates = turb.pqr;
   return out;

@@ -56,9 +56,10 @@ class AtmosphereModel {
 
   /// The air at point p_ned [m] at time t [s] with the tanker at `tanker`.
   /// Throws std::domain_error for altitudes outside the ISA range, std::out_of_range for
-  /// points outside the generated turbulence field.
+  /// points outside the generated turbulence field. With with_turbulence false the
+  /// turbulence term (and its rates) is left out: the air of a point outside the field.
   PointAir at(double t, const Eigen::Vector3d& p_ned, const TankerPose& tanker,
-              bool want_rates);
+              bool want_rates, bool with_turbulence = true);
 
   /// Parts of the wind, for tests and logs.
   TurbulenceSample turbulence(double t, const Eigen::Vector3d& p_ned);
