@@ -23,11 +23,24 @@ using namespace aar::receiver::test;
 // --sine CLASS AY AZ PERIOD T_END: synthetic drogue oscillation (y sin, z sin(+1 rad)),
 // reference and its exact velocity, still air; prints the amplitude ratio and error.
 // Study overrides from the environment: AAR_QLON (10 values), AAR_RLON (2), AAR_QLAT (9),
-// AAR_RLAT (2), AAR_WREF (command filter bandwidth), AAR_ZREF (its damping).
+// AAR_RLAT (2), AAR_WREF (command filter bandwidth), AAR_ZREF (its damping), AAR_AMAX
+// (max_command_accel), AAR_AFFBW (accel_ff_bandwidth), AAR_CI (conditional_integration 0/1).
 static void env_overrides(AutopilotConfig& a) {
   env_weights(a);
   double g = 0;
   if (env_values("AAR_EULER", &g, 1)) a.euler_rate_feedback = g != 0;
+  double am = 0, ab = 0;
+  if (env_values("AAR_AMAX", &am, 1)) a.max_command_accel = am;
+  if (env_values("AAR_AFFBW", &ab, 1)) a.accel_ff_bandwidth = ab;
+  double ci = 1;
+  if (env_values("AAR_CI", &ci, 1)) a.conditional_integration = ci != 0;
+  double ra = 0;
+  if (env_values("AAR_REFACC", &ra, 1)) {
+    a.reference_accel_feedforward = ra > 0;
+    if (ra > 0) a.ref_accel_bandwidth = ra;
+  }
+  double eb = 1;
+  if (env_values("AAR_EBAND", &eb, 1)) a.engine_band_limit = eb != 0;
   double wr = 0, zr = 0;
   if (env_values("AAR_WREF", &wr, 1)) {
     a.custom_reference_model = true;

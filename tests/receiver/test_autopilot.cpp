@@ -7,6 +7,7 @@
 
 #include "aar/physics/isa.h"
 #include "f16_receiver.h"
+#include "reference_model.h"
 #include "riccati.h"
 #include "step_response.h"
 
@@ -180,9 +181,9 @@ TEST(Autopilot, ApproachRampIsTrackedWithVelocityFeedForward) {
 // Strategy 2: the probe follows the drogue's oscillation (period 4 s, 0.3 m in y and z,
 // reference and velocity from the drogue). High class: the probe's oscillation amplitude
 // is that of the drogue within -30 %/+60 % in y, +100 % in z, and the tracking error below
-// the amplitude (measured with the y, z reference velocity fed forward: amplitude 0.41 /
-// 0.37 m, error 0.26 / 0.21 m; without it the error was 0.39 / 0.38 m, more than the
-// motion itself).
+// 40 % of the amplitude. Measured with the reference's acceleration fed through the
+// command filter: amplitude 0.37 / 0.31 m, error 0.076 / 0.030 m (velocity only: 0.26 /
+// 0.21 m; without the y, z reference velocity: 0.39 / 0.38 m, more than the motion).
 TEST(Autopilot, HighClassFollowsDrogueOscillation) {
   const F16ReceiverConfig c = paper_condition(Maneuverability::High);
   F16Receiver r(c);
@@ -210,8 +211,52 @@ TEST(Autopilot, HighClassFollowsDrogueOscillation) {
   EXPECT_LT(amp_y, 1.6 * a);
   EXPECT_GT(amp_z, 0.7 * a);
   EXPECT_LT(amp_z, 2.0 * a);
-  EXPECT_LT(max_err_y, a);
-  EXPECT_LT(max_err_z, a);
+  EXPECT_LT(max_err_y, 0.4 * a);
+  EXPECT_LT(max_err_z, 0.4 * a);
+}
+
+// Anti-windup and the engine's band (autopilot.cpp): a target 5 m ahead along track (the
+// retreat's and approach's scale) asks for more than the engine gives at once. The throttle
+// command stays at or below military power (0.77) and the loop settles: after 30 s the
+// along-track error stays below 0.1 m. Before both changes the same step grew into a limit
+// cycle, the throttle bang-bang 0 <-> 1 and the probe +-19 m about the target at 40 s
+// (measured); the one overshoot that is left (5.3 m at 8 s) is the idle thrust's limited
+// deceleration (open work, README "Anti-windup and the engine's band").
+TEST(Autopilot, AlongTrackStepBeyondThrustAuthorityDoesNotWindUp) {
+  const F16ReceiverConfig c = paper_condition(Maneuverability::High);
+  F16Receiver r(c);
+  ReceiverInputs in = still_air(c);
+  const Eigen::Vector3d p0 = c.start_probe_ned;
+  double max_thr = 0, late_err = 0;
+  for (int k = 0; k < 6000; ++k) {
+    const double t = k * 0.01;
+    in.target_vel_ned = {120.0, 0.0, 0.0};
+    in.target_ned = p0 + Eigen::Vector3d(120.0 * t + 5.0, 0.0, 0.0);
+    r.step(in, 0.01);
+    const auto o = r.outputs();
+    max_thr = std::max(max_thr, o.throttle);
+    const double e = o.probe_ned.x() - (p0.x() + 120.0 * (t + 0.01) + 5.0);
+    if (t >= 30.0) late_err = std::max(late_err, std::abs(e));
+  }
+  std::printf("along-track 5 m step: max throttle %.3f, max |error| after 30 s %.4f m\n", max_thr, late_err);
+  EXPECT_LE(max_thr, 0.77);
+  EXPECT_LT(late_err, 0.1);
+}
+
+// The command filter with the reference's acceleration fed forward follows a reference of
+// constant acceleration exactly once it starts on it (closed form r0 + v0 t + a t^2 / 2).
+TEST(Autopilot, CommandFilterFollowsAConstantAccelerationReferenceExactly) {
+  SecondOrderReference f(2.0, 1.0);
+  const Eigen::Vector3d r0(1.0, -2.0, 0.5), v0(120.0, 0.3, -0.2), a(0.4, -0.7, 0.25);
+  f.reset(r0, v0);
+  double max_err = 0;
+  for (int k = 0; k < 1000; ++k) {
+    const double t = k * 0.01;
+    f.step(r0 + v0 * t + 0.5 * a * t * t, v0 + a * t, 0.01, a);
+    const double tt = t + 0.01;
+    max_err = std::max(max_err, (f.position() - (r0 + v0 * tt + 0.5 * a * tt * tt)).norm());
+  }
+  EXPECT_LT(max_err, 1e-9);
 }
 
 // Per-step cost: the federation runs 100 Hz for minutes. Counted in right-hand-side

@@ -270,26 +270,82 @@ Controls ProbeAutopilot::command(const StateVec& x, const Eigen::Vector3d& targe
   // to t_k + dt with the reference of t_k.
   if (!filter_init_) {
     filter_.reset(probe_ned(x), target_vel_ned);
+    last_target_vel_ = target_vel_ned;
     filter_init_ = true;
   }
+  // The reference's own acceleration, fed through the command filter: the difference of
+  // its velocity over the step through a first-order lag (ref_accel_bandwidth; the
+  // guidance's velocity moves once per camera frame). Without it the filter (velocity fed
+  // forward only) flew the hose's 4 s drogue mode at 1.15x its amplitude and 16 deg late
+  // before the inner loop added its own lag (README "Tracking the drogue").
+  if (cfg_.reference_accel_feedforward && dt > 0.0) {
+    const double g = cfg_.ref_accel_bandwidth * dt / (1.0 + cfg_.ref_accel_bandwidth * dt);
+    ref_acc_ += g * ((target_vel_ned - last_target_vel_) / dt - ref_acc_);
+    ref_acc_ = ref_acc_.cwiseMax(-cfg_.max_command_accel).cwiseMin(cfg_.max_command_accel);
+  }
+  last_target_vel_ = target_vel_ned;
   Eigen::Vector3d err;
   // Acceleration fed forward: the filter's (limited) acceleration through a first-order
   // lag (accel_ff_bandwidth), so that the steps of a sampled reference (the guidance moves
   // it once per camera frame) are not passed on as acceleration pulses.
   if (cfg_.acceleration_feedforward && cfg_.command_filter) {
     const double g = cfg_.accel_ff_bandwidth * dt / (1.0 + cfg_.accel_ff_bandwidth * dt);
-    acc_ff_ += g * (filter_.acceleration(target_ned, target_vel_ned) - acc_ff_);
+    acc_ff_ += g * (filter_.acceleration(target_ned, target_vel_ned, ref_acc_) - acc_ff_);
   }
   const Eigen::Vector3d acc = cfg_.acceleration_feedforward
                                   ? (cfg_.command_filter ? acc_ff_ : target_acc_ned)
                                   : Eigen::Vector3d::Zero();
-  const Controls u = cfg_.command_filter ? law(x, filter_.position(), filter_.velocity(), acc, xi_, &err)
-                                         : law(x, target_ned, target_vel_ned, acc, xi_, &err);
-  filter_.step(target_ned, target_vel_ned, dt);
-  // Integrals of the (clamped) probe position errors, N, E, up.
+  Controls u = cfg_.command_filter ? law(x, filter_.position(), filter_.velocity(), acc, xi_, &err, false)
+                                   : law(x, target_ned, target_vel_ned, acc, xi_, &err, false);
+  filter_.step(target_ned, target_vel_ned, dt, ref_acc_);
+  // Integrals of the (clamped) probe position errors, N, E, up, with conditional
+  // integration (anti-windup; K. J. Astrom, T. Hagglund, "PID Controllers", 2nd ed., ISA
+  // 1995, sec. 3.5): an integral is not moved in the direction that drives a command
+  // already beyond its limit (throttle 0..1, surfaces at their position limits) further
+  // out. Without it, in moderate turbulence the throttle went to idle or full while the
+  // along-track integral ran to its clamp, and the probe swung +-25 m along track with a
+  // 22 s period (README "Anti-windup").
+  const ActuatorLimits& lim = m_.limits();
+  const double thr_hi = throttle_limit(x[kPow]);
+  const double cmd[4] = {u.throttle, u.el, u.ail, u.rdr};
+  const double lo[4] = {0.0, -lim.el_pos, -lim.ail_pos, -lim.rdr_pos};
+  const double hi[4] = {thr_hi, lim.el_pos, lim.ail_pos, lim.rdr_pos};
+  // d command / d integral (N, E, up): the law is u = ... - K [.. xi], longitudinal
+  // integrals in columns 8 (x) and 9 (h) of K_lon, lateral in column 8 of K_lat.
+  Eigen::Matrix<double, 4, 3> dudxi = Eigen::Matrix<double, 4, 3>::Zero();
+  dudxi(0, 0) = -k_lon_(0, 8);
+  dudxi(0, 2) = -k_lon_(0, 9);
+  dudxi(1, 0) = -k_lon_(1, 8);
+  dudxi(1, 2) = -k_lon_(1, 9);
+  dudxi(2, 1) = -k_lat_(0, 8);
+  dudxi(3, 1) = -k_lat_(1, 8);
   const double imax = cfg_.max_integral;
-  for (int i = 0; i < 3; ++i) xi_[i] = std::clamp(xi_[i] + err[i] * dt, -imax, imax);
+  for (int i = 0; i < 3; ++i) {
+    const double dxi = err[i] * dt;
+    bool winds_up = false;
+    for (int j = 0; j < 4 && cfg_.conditional_integration; ++j) {
+      const double du = dudxi(j, i) * dxi;
+      if ((cmd[j] > hi[j] && du > 0.0) || (cmd[j] < lo[j] && du < 0.0)) winds_up = true;
+    }
+    if (!winds_up) xi_[i] = std::clamp(xi_[i] + dxi, -imax, imax);
+  }
+  u.throttle = std::clamp(u.throttle, 0.0, thr_hi);
   return u;
+}
+
+double ProbeAutopilot::throttle_limit(double power_pct) const {
+  if (!cfg_.engine_band_limit) return 1.0;
+  // The engine of Stevens & Lewis (book PDOT/RTAU, model/f16_model.cpp): the power state
+  // follows a command up to 25 % above it with a 1 s time constant (the lag the LQR was
+  // designed on, linearized at trim), one 50 % above with 10 s, and a command at or past
+  // military power (throttle 0.77, 50 %) switches to the afterburner's dynamics. Throttle
+  // saturating 0 <-> 1 thus made the engine ten times slower than designed and left the
+  // thrust high for seconds after the command dropped: the along-track loop swung +-13 m
+  // in light turbulence. The command is kept within 25 % above the present power and
+  // below military power (a receiver in formation does not light the afterburner);
+  // decreases are always fast (RTAU = 1 s^-1 for negative steps), so idle stays allowed.
+  const double p_max = std::min(power_pct + 25.0, 49.9);
+  return std::clamp(p_max / 64.94, 0.0, 0.77);
 }
 
 ClosedLoopLinearization ProbeAutopilot::linearize_closed_loop(const F16Model& plant, const StateVec& xc,

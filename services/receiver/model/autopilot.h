@@ -72,13 +72,17 @@ struct AutopilotConfig {
   Eigen::Vector3d probe_b{6.06, 0.54, -0.86};  // [m] probe tip, body axes from the cg
   double max_position_error = 5.0;             // [m] per axis, clamp of the fed-back error
   double max_integral = 20.0;                  // [m s] per axis, anti-windup clamp
+  bool conditional_integration = true;         // freeze an integral that drives a saturated command further
+  bool engine_band_limit = true;               // keep the throttle where the engine's lag is the designed one (see .cpp)
   bool custom_reference_model = false;         // true: use the two values below
   double reference_bandwidth = 1.0;            // [rad/s] command filter natural frequency
   double reference_damping = 1.0;              // [-] command filter damping ratio
   bool euler_rate_feedback = true;             // feed back Euler-angle rates (see .cpp)
   bool acceleration_feedforward = true;        // feed the tracked target's acceleration forward (see .cpp)
-  double max_command_accel = 2.0;              // [m/s^2] per axis, limit of the command filter's acceleration
+  double max_command_accel = 1.0;              // [m/s^2] per axis, limit of the command filter's acceleration
   double accel_ff_bandwidth = 10.0;            // [rad/s] lag of the acceleration fed forward
+  bool reference_accel_feedforward = true;     // feed the reference's own acceleration through the filter
+  double ref_accel_bandwidth = 5.0;            // [rad/s] lag of that acceleration estimate
   bool command_filter = true;                  // false: the loop tracks the raw target (tests: inner-loop steps)
 };
 
@@ -136,6 +140,8 @@ class ProbeAutopilot {
   Eigen::VectorXcd closed_loop_poles_lon() const;
   Eigen::VectorXcd closed_loop_poles_lat() const;
   Eigen::Vector3d integrals() const { return xi_; }
+  /// Upper throttle limit at engine power state power_pct [%] (1 without engine_band_limit).
+  double throttle_limit(double power_pct) const;
   void reset_integrators() { xi_.setZero(); }
   /// Command filter output (filtered target position and velocity, NED).
   Eigen::Vector3d filtered_target() const { return filter_.position(); }
@@ -156,6 +162,8 @@ class ProbeAutopilot {
   Eigen::MatrixXd n_acc_;                          // 20x3: [dz (16); du (4)] per unit acceleration
   Eigen::Vector3d xi_ = Eigen::Vector3d::Zero();   // integrals of N, E, up errors [m s]
   Eigen::Vector3d acc_ff_ = Eigen::Vector3d::Zero();  // acceleration fed forward (lagged) [m/s^2]
+  Eigen::Vector3d ref_acc_ = Eigen::Vector3d::Zero();  // reference's acceleration estimate [m/s^2]
+  Eigen::Vector3d last_target_vel_ = Eigen::Vector3d::Zero();
   SecondOrderReference filter_;                    // command filter
   bool filter_init_ = false;
 };

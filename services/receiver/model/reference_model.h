@@ -29,14 +29,20 @@ class SecondOrderReference {
     s_ = s;
     sd_ = sd;
   }
-  /// Advances the state by dt with the reference r and its velocity rd held over the step.
-  void step(const Eigen::Vector3d& r, const Eigen::Vector3d& rd, double dt);
+  /// Advances the state by dt with the reference r and its velocity rd held over the step;
+  /// with a reference acceleration rdd (zero: the model above) the reference moves at
+  /// r + rd t + rdd t^2 / 2 over the step and rdd is fed forward too,
+  /// s'' = rdd + w^2 (r - s) + 2 zeta w (r' - s'): a reference of constant acceleration is
+  /// then followed without error once the initial deviation has decayed.
+  void step(const Eigen::Vector3d& r, const Eigen::Vector3d& rd, double dt,
+            const Eigen::Vector3d& rdd = Eigen::Vector3d::Zero());
 
   const Eigen::Vector3d& position() const { return s_; }
   const Eigen::Vector3d& velocity() const { return sd_; }
   /// The model's acceleration s'' for the reference r, r' (the right-hand side above).
-  Eigen::Vector3d acceleration(const Eigen::Vector3d& r, const Eigen::Vector3d& rd) const {
-    return limit(w_ * w_ * (r - s_) + 2.0 * zeta_ * w_ * (rd - sd_));
+  Eigen::Vector3d acceleration(const Eigen::Vector3d& r, const Eigen::Vector3d& rd,
+                               const Eigen::Vector3d& rdd = Eigen::Vector3d::Zero()) const {
+    return limit(rdd + w_ * w_ * (r - s_) + 2.0 * zeta_ * w_ * (rd - sd_));
   }
   double bandwidth() const { return w_; }
   double damping() const { return zeta_; }
