@@ -57,10 +57,10 @@ struct Builder {
     return *this;
   }
   template <class Get, class Set>
-  Builder& integer(const std::string& name, Get get, Set set) {
+  Builder& integer(const std::string& name, double lo, double hi, Get get, Set set) {
     t.fields.push_back({name, VarType::Integer, "",
                         [get](const void* s) { return static_cast<double>(get(*static_cast<const T*>(s))); },
-                        [set](void* s, double v) { set(*static_cast<T*>(s), v); }});
+                        [set](void* s, double v) { set(*static_cast<T*>(s), v); }, lo, hi});
     return *this;
   }
   template <class Get, class Set>
@@ -99,11 +99,11 @@ std::vector<Topic> make_topics() {
                   .AAR_VEC3(DrogueState, mount_ned, "m")
                   .AAR_REAL(DrogueState, mount_tension, "N")
                   .AAR_VEC3(DrogueState, bow_wave_force, "N")
-                  .integer("receiver_id", [](const DrogueState& s) { return s.receiver_id(); },
+                  .integer("receiver_id", 0, 65535, [](const DrogueState& s) { return s.receiver_id(); },
                            [](DrogueState& s, double v) { s.receiver_id(static_cast<uint16_t>(v)); })
                   .t);
   v.push_back(Builder<ReceiverState>("ReceiverState")
-                  .integer("drogue_id", [](const ReceiverState& s) { return s.drogue_id(); },
+                  .integer("drogue_id", 0, 65535, [](const ReceiverState& s) { return s.drogue_id(); },
                            [](ReceiverState& s, double v) { s.drogue_id(static_cast<uint16_t>(v)); })
                   .AAR_VEC3(ReceiverState, position_ned, "m")
                   .AAR_VEC3(ReceiverState, velocity_ned, "m/s")
@@ -142,9 +142,9 @@ std::vector<Topic> make_topics() {
   v.push_back(Builder<GuidanceCommand>("GuidanceCommand")
                   .AAR_VEC3(GuidanceCommand, probe_reference_d, "m")
                   .AAR_VEC3(GuidanceCommand, probe_velocity_reference_d, "m/s")
-                  .integer("phase", [](const GuidanceCommand& s) { return static_cast<int>(s.phase()); },
+                  .integer("phase", msg::PHASE_STANDBY, msg::PHASE_DONE, [](const GuidanceCommand& s) { return static_cast<int>(s.phase()); },
                            [](GuidanceCommand& s, double v) { s.phase(static_cast<msg::GuidancePhase>(static_cast<int>(v))); })
-                  .integer("attempt", [](const GuidanceCommand& s) { return s.attempt(); },
+                  .integer("attempt", 0, 2147483647, [](const GuidanceCommand& s) { return s.attempt(); },
                            [](GuidanceCommand& s, double v) { s.attempt(static_cast<uint32_t>(v)); })
                   .writable([](GuidanceCommand& s, uint32_t key) { s.receiver_id(static_cast<uint16_t>(key)); })
                   .t);

@@ -22,6 +22,7 @@ struct Field {
   std::string unit;  // Real: "m", "m/s", "s", "rad", "rad/s", "N", "kg", "1"; else ""
   std::function<double(const void*)> get;
   std::function<void(void*, double)> set;
+  double lo = -1e308, hi = 1e308;  // Integer: the values the field can hold (enum range, unsigned width)
 };
 
 /// Reads one topic's samples (declared with expect(key)).

@@ -275,6 +275,14 @@ void FmuNode::publish(uint32_t /*stamp_k*/, double t) {
       }
     } else if (l.type == VarType::Integer) {
       v = i[ii++];
+      if (v < l.field->lo || v > l.field->hi) {
+        char buf[64];
+        std::snprintf(buf, sizeof buf, "%.6f", t);
+        throw std::runtime_error("FMU '" + fmu_name_ + "': output '" + l.variable + "' = " + std::to_string(i[ii - 1]) +
+                                 " at t = " + buf + " s is outside what " + l.field->name + " can hold [" +
+                                 std::to_string(static_cast<long long>(l.field->lo)) + ", " +
+                                 std::to_string(static_cast<long long>(l.field->hi)) + "]");
+      }
     } else {
       v = b[ib++] ? 1.0 : 0.0;
     }

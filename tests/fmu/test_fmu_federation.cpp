@@ -305,4 +305,17 @@ TEST(FmuFederation, GuidanceFmuFliesTheReceiverToStandby) {
   EXPECT_FALSE(std::filesystem::exists(run + "/history-1.csv"));
   EXPECT_FALSE(std::filesystem::exists(run + "/events-1.jsonl"));
   EXPECT_EQ(read_file(run + "/receiver-1.log").find("GuidanceCommand refused"), std::string::npos);
+
+  // An Integer output outside its field's range (GuidanceCommand.phase 0..5) ends the run.
+  sc["receivers"][0]["guidance"]["parameters"]["phase_out"] = 7;
+  YAML::Emitter e2;
+  e2 << sc;
+  const auto bad = dir.write("bad.yaml", e2.c_str());
+  const std::string run2 = dir.str() + "/bad";
+  EXPECT_EQ(in_process(bad, run2, run2 + ".out"), 4);
+  const std::string rec = read_file(run2 + "/run.jsonl");
+  EXPECT_NE(rec.find("participant 'guidance-1' (fmu) failed: initialize: FMU 'aar_standby_law.fmu': output 'phase' = 7 "
+                     "at t = 0.000000 s is outside what phase can hold [0, 5]"),
+            std::string::npos)
+      << rec;
 }

@@ -7,7 +7,9 @@
  *   r(t) = s + (p0 - s) exp(-t / tau_s),   v_r(t) = -(p0 - s) exp(-t / tau_s) / tau_s,
  * s = (standby_x, standby_y, standby_z): a first-order approach with time constant
  * tau_s, the shape of the native guidance's standby leg without its phases. Outputs the
- * reference and its rate at the end of each step (t + h), phase 0 (standby), attempt 0. */
+ * reference and its rate at the end of each step (t + h), phase 0 (standby), attempt 0.
+ * Test hook: parameter phase_out, the phase reported (0 = PHASE_STANDBY; a value outside
+ * the IDL's GuidancePhase must end the run). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -20,13 +22,13 @@
 enum {
   VR_PROBE_X = 0, VR_PROBE_Y, VR_PROBE_Z,
   VR_REF_X = 10, VR_REF_Y, VR_REF_Z, VR_VEL_X, VR_VEL_Y, VR_VEL_Z, VR_PHASE, VR_ATTEMPT,
-  VR_STANDBY_X = 30, VR_STANDBY_Y, VR_STANDBY_Z, VR_TAU_S
+  VR_STANDBY_X = 30, VR_STANDBY_Y, VR_STANDBY_Z, VR_TAU_S, VR_PHASE_OUT
 };
 
 typedef struct {
   fmi2CallbackFunctions cb;
   double probe[3], standby[3], tau_s, p0[3], ref[3], vel[3];
-  int have_p0;
+  int have_p0, phase_out;
 } Law;
 
 static void outputs_at(Law* s, double t) {
@@ -112,16 +114,21 @@ EXPORT fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], si
   return fmi2OK;
 }
 EXPORT fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Integer v[]) {
-  (void)c;
+  Law* s = (Law*)c;
   for (size_t i = 0; i < n; ++i) {
-    if (vr[i] != VR_PHASE && vr[i] != VR_ATTEMPT) return fmi2Error;
-    v[i] = 0; /* PHASE_STANDBY, no attempt */
+    if (vr[i] == VR_PHASE || vr[i] == VR_PHASE_OUT) v[i] = s->phase_out;
+    else if (vr[i] == VR_ATTEMPT) v[i] = 0; /* no attempt */
+    else return fmi2Error;
   }
   return fmi2OK;
 }
 EXPORT fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Integer v[]) {
-  (void)c, (void)vr, (void)v;
-  return n == 0 ? fmi2OK : fmi2Error;
+  Law* s = (Law*)c;
+  for (size_t i = 0; i < n; ++i) {
+    if (vr[i] != VR_PHASE_OUT) return fmi2Error;
+    s->phase_out = v[i];
+  }
+  return fmi2OK;
 }
 EXPORT fmi2Status fmi2GetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Boolean v[]) {
   (void)c, (void)vr, (void)v;

@@ -56,6 +56,9 @@
     <ScalarVariable name="tau_s" valueReference="33" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" start="3"/>
     </ScalarVariable>
+    <ScalarVariable name="phase_out" valueReference="34" causality="parameter" variability="fixed" initial="exact">
+      <Integer start="0"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
