@@ -5,6 +5,13 @@ add_executable(aar_pacing_core_tests test_pacing_core.cpp)
 target_link_libraries(aar_pacing_core_tests PRIVATE aar_common GTest::gtest_main)
 gtest_discover_tests(aar_pacing_core_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60 LABELS "viewer;core")
 
+# The viewer's scene (what the page is sent), no DDS: milliseconds.
+if(TARGET aar_viewer_lib)
+  add_executable(aar_viewer_scene_tests test_scene.cpp)
+  target_link_libraries(aar_viewer_scene_tests PRIVATE aar_viewer_lib GTest::gtest_main)
+  gtest_discover_tests(aar_viewer_scene_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60 LABELS "viewer;core")
+endif()
+
 # Paced federations and compositions (about 30 s of wall: the runs are paced). DDS
 # domains 200-203. RUN_SERIAL: the wall-time checks must not share the 2 cores with
 # heavy federations.
