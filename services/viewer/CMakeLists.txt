@@ -13,21 +13,15 @@ endif()
 set(AAR_VIEWER_WEB_DIR ${CMAKE_BINARY_DIR}/viewer-web)
 set(_web ${CMAKE_CURRENT_SOURCE_DIR}/web)
 set(_esbuild ${_web}/node_modules/.bin/esbuild)
-if(EXISTS ${_esbuild})
-  file(GLOB _web_src CONFIGURE_DEPENDS ${_web}/src/*.js)
-  add_custom_command(OUTPUT ${AAR_VIEWER_WEB_DIR}/viewer.js ${AAR_VIEWER_WEB_DIR}/index.html
-    COMMAND ${CMAKE_COMMAND} -E make_directory ${AAR_VIEWER_WEB_DIR}
-    COMMAND ${_esbuild} ${_web}/src/main.js --bundle --minify --format=iife --log-level=warning
-            --outfile=${AAR_VIEWER_WEB_DIR}/viewer.js
-    COMMAND ${CMAKE_COMMAND} -E copy ${_web}/index.html ${AAR_VIEWER_WEB_DIR}/index.html
-    DEPENDS ${_web_src} ${_web}/index.html ${_web}/package-lock.json
-    WORKING_DIRECTORY ${_web}
-    COMMENT "bundling the viewer's page (three.js, esbuild)")
-  add_custom_target(aar_viewer_web ALL DEPENDS ${AAR_VIEWER_WEB_DIR}/viewer.js ${AAR_VIEWER_WEB_DIR}/index.html)
-else()
-  message(WARNING "the viewer's page is not bundled: ${_web}/node_modules is missing (deploy/aar setup runs npm ci "
-                  "there); aar-viewer will say so when started")
-endif()
+# Decided at build time (bundle.cmake), so that a build folder configured before
+# deploy/aar setup ran npm ci bundles the page at its next build.
+file(GLOB _web_src CONFIGURE_DEPENDS ${_web}/src/*.js)
+add_custom_command(OUTPUT ${AAR_VIEWER_WEB_DIR}/viewer.js ${AAR_VIEWER_WEB_DIR}/index.html
+  COMMAND ${CMAKE_COMMAND} -DESBUILD=${_esbuild} -DWEB_DIR=${_web} -DOUT_DIR=${AAR_VIEWER_WEB_DIR}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/bundle.cmake
+  DEPENDS ${_web_src} ${_web}/index.html ${_web}/package-lock.json ${CMAKE_CURRENT_SOURCE_DIR}/bundle.cmake
+  COMMENT "bundling the viewer's page (three.js, esbuild)")
+add_custom_target(aar_viewer_web ALL DEPENDS ${AAR_VIEWER_WEB_DIR}/viewer.js ${AAR_VIEWER_WEB_DIR}/index.html)
 
 add_library(aar_viewer_lib STATIC scene.cpp server.cpp live.cpp playback.cpp)
 target_include_directories(aar_viewer_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${AAR_WEBSOCKETPP_INCLUDE} ${AAR_ASIO_INCLUDE})
@@ -38,6 +32,4 @@ add_executable(aar_viewer main.cpp)
 target_link_libraries(aar_viewer PRIVATE aar_viewer_lib)
 target_compile_definitions(aar_viewer PRIVATE AAR_VIEWER_WEB_DIR="${AAR_VIEWER_WEB_DIR}")
 set_target_properties(aar_viewer PROPERTIES OUTPUT_NAME aar-viewer)
-if(TARGET aar_viewer_web)
-  add_dependencies(aar_viewer aar_viewer_web)
-endif()
+add_dependencies(aar_viewer aar_viewer_web)
