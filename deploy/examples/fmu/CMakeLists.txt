@@ -16,7 +16,7 @@ set(AAR_FMU_OUTPUT_DIR ${CMAKE_BINARY_DIR}/fmu CACHE PATH "where the .fmu files 
 foreach(_law aar_sensor_law aar_standby_law)
   string(REPLACE "aar_" "" _src ${_law})
   add_library(${_law} MODULE ${AAR_EXAMPLE_FMU_DIR}/${_src}.c)
-  target_include_directories(${_law} PRIVATE ${AAR_FMI2_INCLUDE_DIR})
+  target_include_directories(${_law} PRIVATE ${AAR_FMI2_INCLUDE_DIR} ${AAR_EXAMPLE_FMU_DIR})
   target_link_libraries(${_law} PRIVATE m)
   set_target_properties(${_law} PROPERTIES PREFIX "" C_VISIBILITY_PRESET hidden
     LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/lib)
@@ -46,11 +46,11 @@ function(aar_pack_fmu)
     COMMAND ${CMAKE_COMMAND} -E make_directory ${stage}/resources ${stage}/sources ${AAR_FMU_OUTPUT_DIR}
     COMMAND ${CMAKE_COMMAND} -E copy ${A_MODEL_DESCRIPTION} ${stage}/modelDescription.xml
     COMMAND ${CMAKE_COMMAND} -E copy ${AAR_EXAMPLE_FMU_DIR}/resources/README.txt ${stage}/resources/README.txt
-    COMMAND ${CMAKE_COMMAND} -E copy ${AAR_EXAMPLE_FMU_DIR}/${_src}.c ${AAR_FMI2_INCLUDE_DIR}/fmi2.h ${stage}/sources/
+    COMMAND ${CMAKE_COMMAND} -E copy ${AAR_EXAMPLE_FMU_DIR}/${_src}.c ${AAR_EXAMPLE_FMU_DIR}/fmi2_unsupported.h ${AAR_FMI2_INCLUDE_DIR}/fmi2.h ${stage}/sources/
     ${bin_cmds}
     COMMAND ${CMAKE_COMMAND} -E rm -f ${out}
     COMMAND ${CMAKE_COMMAND} -E chdir ${stage} ${CMAKE_COMMAND} -E tar cf ${out} --format=zip ${dir_list}
-    DEPENDS ${A_LAW} ${A_MODEL_DESCRIPTION} ${AAR_EXAMPLE_FMU_DIR}/resources/README.txt
+    DEPENDS ${A_LAW} ${A_MODEL_DESCRIPTION} ${AAR_EXAMPLE_FMU_DIR}/resources/README.txt ${AAR_EXAMPLE_FMU_DIR}/fmi2_unsupported.h
             ${AAR_EXAMPLE_FMU_DIR}/${_src}.c
     COMMENT "FMU ${out}")
   add_custom_target(fmu_${A_NAME} ALL DEPENDS ${out})
