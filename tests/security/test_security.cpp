@@ -211,7 +211,15 @@ TEST(Security, AStalledHandshakeIsRenewedByReCreatingTheParticipantAndTheRunComp
             std::string::npos)
       << b;
   const std::string auth = read_file(dir.path() / "run" / "counter-b_auth.json");
-  EXPECT_NE(auth.find("\"recreations\":1"), std::string::npos) << auth;
+  // At least one re-creation. On a loaded machine the re-created participant's own
+  // handshakes can take longer than the (short, 3 s) test timeout, and it renews once
+  // more: that is the protocol working, so the count is bounded, not fixed (seen in CI:
+  // "recreations":2 with the run's traces unchanged).
+  const auto at = auth.find("\"recreations\":");
+  ASSERT_NE(at, std::string::npos) << auth;
+  const int recreations = std::atoi(auth.c_str() + at + 14);
+  EXPECT_GE(recreations, 1) << auth;
+  EXPECT_LE(recreations, 4) << auth;
   // counter-a renews only for peers of a lower index (the master): never for counter-b.
   // counter-c may renew too (counter-b, of a lower index, stalls its handshake as well
   // until counter-b re-creates): either is the protocol, so it is not asserted.
