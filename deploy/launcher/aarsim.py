@@ -390,6 +390,28 @@ def main():
                         "their docking events are identical")
     c.add_argument("--keep-timeseries", action="store_true",
                    help="keep each run's per-step truth/history CSVs (deleted by default: ~20 MB per 1000 s)")
+    c.add_argument("--slurm", action="store_true",
+                   help="submit the campaign as one Slurm job array (deploy/launcher/slurm.py); OUT must be on a "
+                        "file system every node shares")
+    c.add_argument("--partition", help="--slurm: the partition (sbatch --partition)")
+    c.add_argument("--time", help="--slurm: time limit per array task (sbatch --time, e.g. 2:00:00)")
+    c.add_argument("--array-max", type=int, metavar="N",
+                   help="--slurm: at most N array tasks (default: the cluster's MaxArraySize, 1001); more runs "
+                        "than N: several consecutive runs per task")
+    c.add_argument("--sbatch-arg", action="append", default=[], metavar="ARG",
+                   help="--slurm: a further sbatch option, e.g. --sbatch-arg=--account=proj (repeatable)")
+    c.add_argument("--slurm-wait", action="store_true",
+                   help="--slurm: follow the array (progress, ETA) and gather the results when every task has ended")
+    c.add_argument("--resume", metavar="DIR",
+                   help="--slurm: submit again only the runs of the Slurm campaign in DIR whose result is missing "
+                        "or failed (the campaign argument is not used)")
+    cs = sub.add_parser("campaign-status", help="progress of a Slurm campaign; gathers it when every task has ended")
+    cs.add_argument("dir")
+    cs.add_argument("--wait", action="store_true", help="follow until every array task has ended, then gather")
+    cs.add_argument("--interval", type=float, default=10.0, help="seconds between looks (default 10)")
+    ct = sub.add_parser("campaign-task", help=argparse.SUPPRESS)  # one array task (slurm.py)
+    ct.add_argument("dir")
+    ct.add_argument("submission", type=int)
     k = sub.add_parser("check", help="validate a scenario")
     k.add_argument("scenario")
     b = sub.add_parser("bench", help="benchmarks (deploy/launcher/BENCH.md)")
@@ -460,6 +482,18 @@ def main():
         print(f"{a.scenario}: valid; {len(info['roster'])} participants: "
               + ", ".join(e["name"] for e in info["roster"]))
         sys.exit(0)
+    if a.cmd in ("campaign-status", "campaign-task") or (a.cmd == "campaign" and (a.slurm or a.resume)):
+        import slurm
+        if a.cmd == "campaign-status":
+            sys.exit(slurm.follow(a.dir, wait=a.wait, interval=a.interval))
+        if a.cmd == "campaign-task":
+            sys.exit(slurm.task_main(a.build, a.dir, a.submission, run_one))
+        if a.verify_dds:
+            print("aar campaign: --verify-dds runs on this host only: run it without --slurm", file=sys.stderr)
+            sys.exit(2)
+        sys.exit(slurm.submit(a.build, a.campaign, a.out, a.partition, a.time, a.array_max, a.in_process,
+                              seeds=a.seeds, attempts=a.attempts, keep_timeseries=a.keep_timeseries,
+                              sbatch_args=a.sbatch_arg, wait=a.slurm_wait, resume=a.resume))
     if a.cmd == "campaign":
         import campaign
         try:

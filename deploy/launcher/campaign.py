@@ -362,12 +362,14 @@ def count_cell(runs, count_from, min_counted=0):
     return cell, per_attempt
 
 
-def run_campaign(build, campaign_file, out_dir, jobs, domain_base, run_one, in_process=None, seeds=None,
-                 attempts=None, verify=0, keep_timeseries=False):
-    """Returns the exit code: 0 all runs completed (and verified), 1 a run failed, 2 bad input.
+class CampaignError(Exception):
+    """Bad campaign input (exit code 2); the message says what and where."""
 
-    in_process None: the campaign file's mode (default in-process); True / False force
-    in-process / DDS federations. seeds, attempts: override the campaign file's."""
+
+def prepare_campaign(build, campaign_file, out_dir, in_process=None, seeds=None, attempts=None):
+    """The campaign file read, its output folder made and one scenario file per run written:
+    a dict {c, out, grid, files, docs, requested, duration, in_process}. Shared by the local
+    campaign and the Slurm one (slurm.py). Raises CampaignError."""
     try:
         c = load_campaign(campaign_file)
         if seeds is not None:
@@ -375,22 +377,74 @@ def run_campaign(build, campaign_file, out_dir, jobs, domain_base, run_one, in_p
         if attempts is not None and attempts < c["count_from_attempt"]:
             raise ValueError(f"--attempts {attempts} is below count_from_attempt ({c['count_from_attempt']})")
     except (ValueError, yaml.YAMLError) as e:
-        print(f"aar campaign: {e}", file=sys.stderr)
-        return 2
+        raise CampaignError(str(e))
     if in_process is None:
         in_process = c["mode"] == "in-process"
-    jobs = max(1, int(jobs))
     stamp = datetime.datetime.now().strftime("%Y%m%d-%H%M%S")
     out = Path(out_dir) if out_dir else Path(__file__).resolve().parents[2] / "results" / f"campaign-{c['name']}-{stamp}"
     (out / "scenarios").mkdir(parents=True, exist_ok=True)
     try:
         grid, files, docs = make_scenarios(build, c, out, attempts)
     except federation.ScenarioInvalid as e:
-        print(f"aar campaign: the campaign's scenario is invalid: {e}", file=sys.stderr)
-        return 2
-    jobs = min(jobs, len(grid))
+        raise CampaignError(f"the campaign's scenario is invalid: {e}")
     requested = [int(get_path(d, "receivers[0].guidance.attempts", 5)) for d in docs]
-    duration = get_path(docs[0], "run.duration_s")
+    return {"c": c, "out": out, "grid": grid, "files": files, "docs": docs, "requested": requested,
+            "duration": get_path(docs[0], "run.duration_s"), "in_process": in_process}
+
+
+def fly_run(build, run_one, scenario_file, run_dir, in_process, domain, keep_timeseries=False):
+    """One run of a campaign: (exit code, run dir, summary, wall s, why it failed or None).
+    A launcher error fails this run, not the campaign."""
+    r0 = time.monotonic()
+    why = None
+    try:
+        code, run_dir, summary = run_one(build, scenario_file, run_dir, domain=domain, quiet=True, plots=False,
+                                         in_process=in_process)
+    except KeyboardInterrupt:
+        raise
+    except Exception as e:
+        code, run_dir, summary, why = 1, None, None, f"launcher error: {e!r}"
+    wall = time.monotonic() - r0
+    if code == 0 and run_dir and not keep_timeseries:
+        _drop_timeseries(run_dir)
+    if code != 0 and why is None:
+        f = (summary or {}).get("failure") or {}
+        why = f"{f.get('participant')} exited {f.get('exit_code')}: {f.get('reason')}" if f else f"exit {code}"
+    return code, run_dir, summary, wall, why
+
+
+def run_record(grid, i, requested, in_process, code, wall, run_dir, why, summary):
+    """The entry of run i in campaign.json "runs" (also what a Slurm array task writes per run)."""
+    s, t, seed = grid[i]
+    return {"strategy": s, "turbulence": t, "seed": seed, "mode": "in-process" if in_process else "dds",
+            "exit_code": code, "attempts_requested": requested[i], "wall_s": wall,
+            "run_dir": str(run_dir) if run_dir else None, "failure": why, "summary": summary}
+
+
+def progress_line(n, total, grid, i, requested, code, wall, why, summary, elapsed, eta):
+    s, t, seed = grid[i]
+    natt = len((summary or {}).get("attempts") or [])
+    dep = (summary or {}).get("departed")
+    return (f"[{n}/{total}] strategy {s}, {t}, seed {seed}: "
+            + (f"ok, {natt}/{requested[i]} attempts" if code == 0 else f"FAILED ({why})")
+            + (f", DEPARTED at t = {dep['t_s']:.1f} s" if code == 0 and dep else "")
+            + f", {wall:.0f} s; elapsed {elapsed:.0f} s, about {eta:.0f} s left")
+
+
+def run_campaign(build, campaign_file, out_dir, jobs, domain_base, run_one, in_process=None, seeds=None,
+                 attempts=None, verify=0, keep_timeseries=False):
+    """Returns the exit code: 0 all runs completed (and verified), 1 a run failed, 2 bad input.
+
+    in_process None: the campaign file's mode (default in-process); True / False force
+    in-process / DDS federations. seeds, attempts: override the campaign file's."""
+    try:
+        p = prepare_campaign(build, campaign_file, out_dir, in_process, seeds, attempts)
+    except CampaignError as e:
+        print(f"aar campaign: {e}", file=sys.stderr)
+        return 2
+    c, out, grid, files, docs = p["c"], p["out"], p["grid"], p["files"], p["docs"]
+    requested, duration, in_process = p["requested"], p["duration"], p["in_process"]
+    jobs = min(max(1, int(jobs)), len(grid))
     mode_txt = "in-process (aar-federation, no DDS)" if in_process else "as DDS federations (separate processes)"
     load0 = os.getloadavg()
     print(f"aar campaign '{c['name']}': {len(grid)} runs ({len(c['strategies'])} strategies x "
@@ -408,48 +462,25 @@ def run_campaign(build, campaign_file, out_dir, jobs, domain_base, run_one, in_p
     def work(i):
         with lock:
             dom = free_domains.pop()
-        r0 = time.monotonic()
-        why = None
         try:
-            code, run_dir, summary = run_one(build, files[i], out / "runs" / files[i].stem, domain=dom, quiet=True,
-                                             plots=False, in_process=in_process)
-        except Exception as e:  # a launcher error fails this run, not the campaign
-            code, run_dir, summary, why = 1, None, None, f"launcher error: {e!r}"
+            code, run_dir, summary, wall, why = fly_run(build, run_one, files[i], out / "runs" / files[i].stem,
+                                                        in_process, dom, keep_timeseries)
         finally:
             with lock:
                 free_domains.append(dom)
-        wall = time.monotonic() - r0
-        if code == 0 and run_dir and not keep_timeseries:
-            _drop_timeseries(run_dir)
-        if code != 0 and why is None:
-            f = (summary or {}).get("failure") or {}
-            why = f"{f.get('participant')} exited {f.get('exit_code')}: {f.get('reason')}" if f else f"exit {code}"
         with lock:
             done.append(i)
             n = len(done)
             el = time.monotonic() - t0
-            eta = el / n * (len(grid) - n)
-            s, t, seed = grid[i]
-            natt = len((summary or {}).get("attempts") or [])
-            dep = (summary or {}).get("departed")
-            msg = (f"[{n}/{len(grid)}] strategy {s}, {t}, seed {seed}: "
-                   + (f"ok, {natt}/{requested[i]} attempts" if code == 0 else f"FAILED ({why})")
-                   + (f", DEPARTED at t = {dep['t_s']:.1f} s" if code == 0 and dep else "")
-                   + f", {wall:.0f} s; elapsed {el:.0f} s, about {eta:.0f} s left")
-            print(msg, file=sys.stderr)
+            print(progress_line(n, len(grid), grid, i, requested, code, wall, why, summary, el,
+                                el / n * (len(grid) - n)), file=sys.stderr)
         return i, code, summary, wall, why, run_dir
 
     runs = [None] * len(grid)
-    failed = []
     with cf.ThreadPoolExecutor(max_workers=jobs) as ex:
         try:
             for i, code, summary, wall, why, run_dir in ex.map(work, range(len(grid))):
-                s, t, seed = grid[i]
-                runs[i] = {"strategy": s, "turbulence": t, "seed": seed, "mode": "in-process" if in_process else "dds",
-                           "exit_code": code, "attempts_requested": requested[i], "wall_s": wall,
-                           "run_dir": str(run_dir) if run_dir else None, "failure": why, "summary": summary}
-                if code != 0:
-                    failed.append(runs[i])
+                runs[i] = run_record(grid, i, requested, in_process, code, wall, run_dir, why, summary)
         except KeyboardInterrupt:
             _interrupted(ex)
     wall = time.monotonic() - t0
@@ -457,7 +488,21 @@ def run_campaign(build, campaign_file, out_dir, jobs, domain_base, run_one, in_p
     ru1 = resource.getrusage(resource.RUSAGE_CHILDREN)
     # Every process the runs started (and the scenario checks), user + system.
     cpu_total = (ru1.ru_utime - ru0.ru_utime) + (ru1.ru_stime - ru0.ru_stime)
+    verify_fn = (lambda runs_: verify_dds(build, c, out, grid, docs, runs_, int(verify or 0), jobs, domain_base,
+                                          run_one))
+    return gather(c, out, grid, runs, requested, duration, in_process, wall=wall, cpu_total=cpu_total,
+                  load0=load0, load1=load1, mix={"jobs": jobs}, mix_txt=f"{mode_txt}, {jobs} at once",
+                  verify_fn=verify_fn, t0=t0)
 
+
+def gather(c, out, grid, runs, requested, duration, in_process, wall, cpu_total, load0, load1, mix, mix_txt,
+           verify_fn=None, t0=None):
+    """campaign.json, success_rates.csv/txt and learning_curves.png of a campaign from its
+    runs (run_record() dicts, in grid order); prints the table and what failed. One code
+    path for the local campaign and the Slurm one (slurm.py: mix says how the runs were
+    made, wall and cpu_total how long they took). Returns the exit code (0 every run
+    completed and verified, 1 otherwise)."""
+    failed = [r for r in runs if r["exit_code"] != 0]
     cells = []
     curves = {}
     for s in c["strategies"]:
@@ -467,14 +512,14 @@ def run_campaign(build, campaign_file, out_dir, jobs, domain_base, run_one, in_p
             cells.append({"strategy": s, "turbulence": t, **cell})
             curves[(s, t)] = {i: sum(v) / len(v) for i, v in sorted(per_attempt.items())}
 
-    verified = verify_dds(build, c, out, grid, docs, runs, int(verify or 0), jobs, domain_base, run_one)
-    total_wall = time.monotonic() - t0
+    verified = verify_fn(runs) if verify_fn else []
+    total_wall = (time.monotonic() - t0) if t0 is not None else wall
     n_att = sum(len((r["summary"] or {}).get("attempts") or []) for r in runs if r["exit_code"] == 0)
     counted = [x["attempts_counted"] for x in cells]
     doc = {"campaign": c["name"], "count_from_attempt": c["count_from_attempt"],
            "mode": "in-process" if in_process else "federations on separate DDS domains",
            "mix": {"in_process_runs": len(grid) if in_process else 0, "dds_runs": 0 if in_process else len(grid),
-                   "jobs": jobs, "verify_dds_runs": len(verified)},
+                   **mix, "verify_dds_runs": len(verified)},
            "seeds": c["seed_list"], "attempts_per_run": requested[0], "duration_s": duration,
            "success_definition": "Delta R(T) < R_C for attempts with index >= count_from_attempt; aborted = failure",
            "wall_s": wall, "wall_with_verification_s": total_wall, "runs_per_minute": len(grid) / wall * 60.0,
@@ -494,7 +539,7 @@ def run_campaign(build, campaign_file, out_dir, jobs, domain_base, run_one, in_p
                         cell["runs_completed"], cell["runs_failed"], cell["attempts_not_reached"],
                         cell["departures"], cell["attempts_lost_to_departure"]])
     table = format_table(c, cells)
-    mix = (f"mix: {len(grid)} runs {mode_txt}, {jobs} at once"
+    mix = (f"mix: {len(grid)} runs {mix_txt}"
            + (f"; {len(verified)} short run(s) also as DDS federations for verification" if verified else ""))
     footer = (f"{mix}\n{len(grid)} runs x {requested[0]} attempts ({duration} s simulated each): {n_att} attempts, "
               f"{sum(counted)} counted ({min(counted)}-{max(counted)} per cell) in {wall:.0f} s wall "
@@ -510,7 +555,8 @@ def run_campaign(build, campaign_file, out_dir, jobs, domain_base, run_one, in_p
         print(f"aar campaign: plot failed: {e}", file=sys.stderr)
     for r in failed:
         print(f"aar campaign: FAILED run strategy {r['strategy']}, {r['turbulence']}, seed {r['seed']}: "
-              f"{r['failure']} (run folder {r['run_dir']}); its attempts are not counted", file=sys.stderr)
+              f"{r['failure']}" + (f" (run folder {r['run_dir']})" if r["run_dir"] else "")
+              + "; its attempts are not counted", file=sys.stderr)
     for cell in cells:
         for d in cell["departed_runs"]:
             print(f"aar campaign: strategy {cell['strategy']}, {cell['turbulence']}, seed {d['seed']}: DEPARTED at "

@@ -22,7 +22,9 @@ is refused before anything starts, naming the other run.
 Environment: AAR_LOCK_DIR (default /tmp/aarsim-locks/net-<network namespace inode>,
 shared by every user of the namespace: mode 1777),
 AAR_DOMAIN_RANGE (automatic range, "LO-HI", default 0-99; the tests' fixed domains are
-100-232), AAR_DOMAIN_PROBE_S (probe time, default 0.6 s; 0 switches the probe off).
+100-232), AAR_DOMAIN_FIRST (the automatic search starts at this domain of the range and
+wraps around; a Slurm array task sets it from its run's index, slurm.py),
+AAR_DOMAIN_PROBE_S (probe time, default 0.6 s; 0 switches the probe off).
 """
 import datetime
 import errno
@@ -201,7 +203,11 @@ def take_free(build, info, qos_profile="local", check_network=True, skipped=None
     why each busy domain was skipped to `skipped` (a list) if given."""
     lo, hi = auto_range()
     skipped = [] if skipped is None else skipped
-    for dom in range(lo, hi + 1):
+    order = list(range(lo, hi + 1))
+    first = os.environ.get("AAR_DOMAIN_FIRST", "")
+    if first.isdigit() and lo <= int(first) <= hi:
+        order = order[int(first) - lo:] + order[:int(first) - lo]
+    for dom in order:
         try:
             return dom, take(build, dom, info, qos_profile, check_network)
         except DomainBusy as e:
