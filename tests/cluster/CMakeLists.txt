@@ -13,3 +13,13 @@ if(TARGET aar_federation AND TARGET aar_scenario)
   set_tests_properties(Cluster.SlurmCampaign PROPERTIES TIMEOUT 600 LABELS cluster
     SKIP_RETURN_CODE ${AAR_CLUSTER_SKIP})
 endif()
+# --slurm --dds: two DDS federations as array tasks at the same time, each on its own
+# domain (AAR_DOMAIN_RANGE 231-232, reserved here, with its own lock folder), bit for bit
+# the in-process runs.
+if(TARGET aar_federation AND TARGET aar_scenario AND TARGET aar_time_master AND TARGET aar_domain_probe
+   AND TARGET aar_atmosphere AND TARGET aar_tanker AND TARGET aar_receiver_exe AND TARGET aar_sensor AND TARGET aar_guidance)
+  add_test(NAME Cluster.SlurmCampaignDds
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_slurm_dds.py ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+  set_tests_properties(Cluster.SlurmCampaignDds PROPERTIES TIMEOUT 900 LABELS cluster
+    SKIP_RETURN_CODE ${AAR_CLUSTER_SKIP})
+endif()
