@@ -15,6 +15,10 @@ std::vector<Param> atmosphere_section() {
        "severe (1e-5), or sigma (use sigma_mps)",
        {"none", "2e-1", "small", "1e-1", "light", "1e-2", "moderate", "1e-3", "1e-4", "severe", "1e-5",
         "1e-6", "sigma"}},
+      {"atmosphere.turbulence.bodies", T::String, "all", 0, 0, "",
+       "which bodies fly through the turbulence: all, drogues (hose and drogue only) or receivers "
+       "(receivers only); for attributing an effect to the drogue's or the receiver's response",
+       {"all", "drogues", "receivers"}},
       {"atmosphere.turbulence.sigma_mps", T::Float, "0", 0, 50, "m/s", "explicit intensity when level is sigma"},
       {"atmosphere.turbulence.rates", T::Bool, "true", 0, 0, "", "also generate the angular-rate terms p, q, r"},
       {"atmosphere.turbulence.seed", T::Seed, "", 0, 0, "", "seed of the turbulence field"},

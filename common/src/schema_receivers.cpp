@@ -51,6 +51,9 @@ std::vector<Param> receivers_section() {
        "anti-windup clamp of the position-error integrals, per axis"},
       {"receivers[].autopilot.reference_bandwidth_rad_s", T::Float, "0", 0, 50, "rad/s",
        "command filter bandwidth; 0: from the maneuverability class (high 2, medium 1, low 0.5)"},
+      {"receivers[].autopilot.max_command_accel_mps2", T::Float, "1", 0.1, 20, "m/s^2",
+       "limit of the command filter's acceleration per axis (services/receiver/README.md, "
+       "Approach in turbulence)"},
       {"receivers[].autopilot.rtol", T::Float, "1e-8", 1e-12, 1e-3, "", "CVODE relative tolerance"},
       {"receivers[].reduced", T::Section, "", 0, 0, "", "reduced model (paper Eq. 4), model: reduced"},
       {"receivers[].reduced.bandwidth_rad_s", T::Float, "0", 0, 100, "rad/s",

@@ -103,6 +103,13 @@ void AtmosphereNode::configure(NodeContext& ctx) {
   model_ = std::make_unique<AtmosphereModel>(config_from_scenario(sc));
   drogue_ids_ = sc.drogue_ids();
   receiver_ids_ = sc.receiver_ids();
+  const std::string bodies = sc.get<std::string>("atmosphere.turbulence.bodies");
+  turbulent_drogues_ = bodies != "receivers";
+  turbulent_receivers_ = bodies != "drogues";
+  if (bodies != "all")
+    ctx.log().warn("atmosphere: atmosphere.turbulence.bodies = {}: only the {} fly through the turbulence "
+                   "(an attribution study, not the paper's condition)",
+                   bodies, bodies);
   nominal_tanker_.p_ned = nominal_tanker(sc);
   nominal_tanker_.airspeed = sc.get<double>("tanker.speed_mps");
   nominal_tanker_.mass = sc.get<double>("tanker.mass_kg");
@@ -115,11 +122,11 @@ void AtmosphereNode::configure(NodeContext& ctx) {
 }
 
 msg::WindPoint AtmosphereNode::point(double t, const Eigen::Vector3d& p, const TankerPose& tk,
-                                     bool rates, const char* topic, uint16_t id, uint32_t k,
+                                     bool rates, const char* topic, uint16_t id, uint32_t k, bool turbulent,
                                      NodeContext* outside_ok) {
   PointAir a;
   try {
-    a = model_->at(t, p, tk, rates);
+    a = model_->at(t, p, tk, rates, turbulent);
   } catch (const std::out_of_range& e) {
     // A receiver kilometres from the tanker (one that departed and flew on, its guidance
     // having stopped: issue of the envelope) is outside the frozen turbulence field, which
@@ -156,7 +163,7 @@ void AtmosphereNode::initialize(NodeContext& ctx) {
     ws.kind(msg::BODY_DROGUE);
     ws.body_id(id);
     ws.points().push_back(point(0.0, nominal_drogue_ned(sc, id), nominal_tanker_, false,
-                                "aar/DrogueState", id, 0));
+                                "aar/DrogueState", id, 0, turbulent_drogues_));
     out_->write(ws);
   }
   for (auto id : receiver_ids_) {
@@ -164,7 +171,7 @@ void AtmosphereNode::initialize(NodeContext& ctx) {
     ws.kind(msg::BODY_RECEIVER);
     ws.body_id(id);
     ws.points().push_back(point(0.0, nominal_receiver(sc, id), nominal_tanker_, true,
-                                "aar/ReceiverState", id, 0));
+                                "aar/ReceiverState", id, 0, turbulent_receivers_));
     out_->write(ws);
   }
 }
@@ -224,11 +231,11 @@ void AtmosphereNode::step(NodeContext& ctx, const StepInfo& s) {
     ws.kind(msg::BODY_DROGUE);
     ws.body_id(id);
     ws.points().reserve(1 + ds.hose_nodes_ned().size());
-    ws.points().push_back(point(t1, p + v * dt, tk, false, dtp, id, s.k));
+    ws.points().push_back(point(t1, p + v * dt, tk, false, dtp, id, s.k, turbulent_drogues_));
     for (const auto& n : ds.hose_nodes_ned()) {
       const Eigen::Vector3d pn = from_msg(n);
       check_position(pn, "hose_nodes_ned[]", dtp, id, s.k);
-      ws.points().push_back(point(t1, pn + vt * dt, tk, false, dtp, id, s.k));
+      ws.points().push_back(point(t1, pn + vt * dt, tk, false, dtp, id, s.k, turbulent_drogues_));
     }
     out_->write(ws);
   }
@@ -264,7 +271,7 @@ void AtmosphereNode::step(NodeContext& ctx, const StepInfo& s) {
     msg::WindSample ws;
     ws.kind(msg::BODY_RECEIVER);
     ws.body_id(id);
-    ws.points().push_back(point(t1, p + v * dt, tk, true, rtp, id, s.k, &ctx));
+    ws.points().push_back(point(t1, p + v * dt, tk, true, rtp, id, s.k, turbulent_receivers_, &ctx));
     out_->write(ws);
   }
   ++steps_;

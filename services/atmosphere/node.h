@@ -49,7 +49,8 @@ class AtmosphereNode : public Node {
 
  private:
   msg::WindPoint point(double t, const Eigen::Vector3d& p, const TankerPose& tk, bool rates,
-                       const char* topic, uint16_t id, uint32_t k, NodeContext* outside_ok = nullptr);
+                       const char* topic, uint16_t id, uint32_t k, bool turbulent,
+                       NodeContext* outside_ok = nullptr);
   template <class T>
   void warn_unknown(NodeContext& ctx, const Input<T>& in, uint32_t k, const char* what);
 
@@ -63,6 +64,7 @@ class AtmosphereNode : public Node {
   std::set<std::pair<std::string, uint32_t>> warned_;
   std::set<uint16_t> lost_;  // receivers seen lost
   std::map<uint16_t, double> outside_field_;  // receiver id -> first time [s] outside the turbulence field
+  bool turbulent_drogues_ = true, turbulent_receivers_ = true;  // atmosphere.turbulence.bodies
   double last_gamma_ = 0;
   uint32_t steps_ = 0;
 };

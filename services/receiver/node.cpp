@@ -70,6 +70,7 @@ void ReceiverNode::configure(NodeContext& ctx) {
         c.autopilot.custom_reference_model = true;
         c.autopilot.reference_bandwidth = bw;
       }
+      c.autopilot.max_command_accel = sc.get<double>(r + "autopilot.max_command_accel_mps2");
       c.rtol = sc.get<double>(r + "autopilot.rtol");
       model_ = std::make_unique<F16Receiver>(c);
     } else {

@@ -4,6 +4,11 @@ add_executable(aar_tanker_model_tests test_pendulum.cpp test_bow_wave.cpp test_h
 target_link_libraries(aar_tanker_model_tests PRIVATE aar_tanker_model GTest::gtest_main)
 gtest_discover_tests(aar_tanker_model_tests DISCOVERY_TIMEOUT 60)
 
+# The drogue's motion in the atmosphere model's Dryden field against a linear estimate.
+add_executable(aar_hose_turbulence_tests test_hose_turbulence.cpp)
+target_link_libraries(aar_hose_turbulence_tests PRIVATE aar_tanker_model aar_atmosphere_model GTest::gtest_main)
+gtest_discover_tests(aar_hose_turbulence_tests DISCOVERY_TIMEOUT 60)
+
 # Strategy 1's learned bow-wave offset with the hose model and the guidance's ILC law.
 add_executable(aar_bow_wave_learning_tests test_bow_wave_learning.cpp)
 target_link_libraries(aar_bow_wave_learning_tests PRIVATE aar_tanker_model aar_guidance_model GTest::gtest_main)
