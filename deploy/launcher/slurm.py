@@ -397,19 +397,27 @@ def follow(out, wait=False, interval=10.0):
         return 2
     last = None
     last_print = 0.0
+    next_query = 0.0
+    n = len(plan["grid"])
+    latest = len(plan["submissions"]) - 1
+    tasks = counts = None
     try:
         while True:
-            tasks = task_states(out, plan)
-            n = len(plan["grid"])
+            # squeue once per `interval` (it costs slurmctld an RPC); the result and status files
+            # (the shared file system) every second: a finished array is gathered at once.
+            now = time.monotonic()
+            sub = plan["submissions"][latest]
+            ended = all((_read_json(_status_path(out, latest, k)) or {}).get("end") for k in range(len(sub["tasks"])))
+            if tasks is None or now >= next_query or ended:
+                tasks = task_states(out, plan)
+                next_query = now + interval
+                counts = {}
+                for t in tasks:
+                    if t["sub"] == latest:
+                        counts[t["state"]] = counts.get(t["state"], 0) + 1
             have = sum(1 for i in range(n) if _result_path(out, i).exists())
             active = [t for t in tasks if t["state"] in ACTIVE or t["state"] == "UNKNOWN"]
-            latest = len(plan["submissions"]) - 1
-            counts = {}
-            for t in tasks:
-                if t["sub"] == latest:
-                    counts[t["state"]] = counts.get(t["state"], 0) + 1
             key = (have, sorted(counts.items()))
-            now = time.monotonic()
             if key != last or now - last_print > 60 or not active:  # on a change, else once a minute
                 print(_progress(plan, tasks, have, n, counts), file=sys.stderr)
                 last, last_print = key, now
@@ -419,7 +427,7 @@ def follow(out, wait=False, interval=10.0):
                 print(f"aar campaign-status: {len(active)} array task(s) not ended yet; results are gathered when "
                       f"every task has ended (--wait follows until then)", file=sys.stderr)
                 return EXIT_ACTIVE
-            time.sleep(interval)
+            time.sleep(min(1.0, interval))
     except KeyboardInterrupt:
         jobs = " ".join(s["job_id"] for s in plan["submissions"] if s.get("job_id"))
         print(f"\naar campaign-status: stopped following; the array keeps running (follow: deploy/aar "
