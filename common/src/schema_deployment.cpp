@@ -20,8 +20,22 @@ std::vector<Param> deployment_section() {
        "IPv4 address the host is reached at (the discovery server listens there; --all-hosts-netns gives it "
        "to the host's namespace)"},
       {"deployment.hosts[].ssh", T::String, "\"\"", 0, 0, "",
-       "ssh destination for `deploy/aar run --all-hosts-ssh` (empty: the address); the checkout must be at the "
-       "same path there"},
+       "ssh destination ([user@]host, or a Host of ~/.ssh/config) for `deploy/aar run --all-hosts-ssh` (empty: "
+       "the address)"},
+      {"deployment.hosts[].user", T::String, "\"\"", 0, 0, "",
+       "ssh login user on the host (ssh -l; empty: the destination's user@, ~/.ssh/config, or this user)"},
+      {"deployment.hosts[].ssh_port", T::Int, "0", 0, 65535, "", "sshd port of the host (0: ssh's default, 22)"},
+      {"deployment.hosts[].ssh_identity", T::String, "\"\"", 0, 0, "",
+       "private key file on this machine to log in with (ssh -i; empty: ssh's default keys or agent)"},
+      {"deployment.hosts[].checkout", T::String, "\"\"", 0, 0, "",
+       "absolute path of the aarsim checkout on the host (built there by `deploy/aar build` when not current; "
+       "empty: the same path as the launcher's checkout)"},
+      {"deployment.ssh_known_hosts", T::String, "\"\"", 0, 0, "",
+       "known_hosts file with the hosts' keys (host keys then checked strictly; empty: ~/.ssh/known_hosts, a "
+       "host seen for the first time accepted)"},
+      {"deployment.ssh_timeout_s", T::Float, "10", 1, 3600, "s",
+       "--all-hosts-ssh: silence after which either side takes the ssh connection for lost (heartbeats every "
+       "0.5 s; the host's part is then killed there)"},
       {"deployment.place", T::List, "[]", 0, 0, "",
        "placement rules, first match wins: participant name (or pattern with *, e.g. '*-2') -> host"},
       {"deployment.place[].participant", T::String, "", 0, 0, "",

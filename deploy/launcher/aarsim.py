@@ -22,6 +22,7 @@ import domains  # noqa: E402
 import federation  # noqa: E402
 import hosts  # noqa: E402
 import results  # noqa: E402
+import ssh_hosts  # noqa: E402
 import viewer  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -130,7 +131,8 @@ def run_one(build, scenario, out_dir=None, domain=None, quiet=False, plots=True,
     (domains.py); a busy domain is refused before anything starts (exit 2).
     Distributed runs (hosts.py): `deployment` a deployment file replacing the scenario's
     section; `host` starts only that host's part; all_hosts="netns" starts every host in
-    its own network namespace here."""
+    its own network namespace here; all_hosts="ssh" starts every host's part on that host
+    over ssh (ssh_hosts.py)."""
     scenario = Path(scenario)
     tmp = False
     auto = domain == "auto"  # a free domain even if the scenario names one (campaign runs)
@@ -220,6 +222,8 @@ def _run_locked(build, scenario, run_dir, eff, info, domain, lock, quiet, plots,
               + (f", paced at {pace:g} x real time (about {info['end_step'] * float(info['dt_s']) / pace:.0f} s)"
                  if pace > 0 else "")
               + f"\naar run: run folder {run_dir}", file=sys.stderr)
+    if all_hosts == "ssh":  # every host's part over ssh (ssh_hosts.py); nothing runs here
+        return ssh_hosts.run_hosts(build, run_dir, eff, info, dep, quiet, plots, debug, domain)
     env, wrap, ns, server = None, None, None, None
     try:
         if all_hosts == "netns":
@@ -364,7 +368,8 @@ def main():
     r.add_argument("--all-hosts-netns", action="store_true",
                    help="start every host's part here, each host in its own network namespace (root)")
     r.add_argument("--all-hosts-ssh", action="store_true",
-                   help="start every host's part on that host over ssh (deploy/aar run ... --host NAME)")
+                   help="start every host's part on that host over ssh (deploy/launcher/ssh_hosts.py; keys "
+                        "deployment.hosts[].ssh, user, ssh_port, ssh_identity, checkout)")
     r.add_argument("--netns-tag", help="name tag of the namespaces of --all-hosts-netns (default: pid)")
     r.add_argument("--netns-topology", choices=["auto", "routed", "bridged"], default="auto",
                    help="--all-hosts-netns network: routed (unicast only, no multicast between hosts) or bridged "
@@ -446,30 +451,16 @@ def main():
     a = ap.parse_args()
 
     if a.cmd == "run":
-        if a.all_hosts_ssh:
-            src, tmp = hosts.prepare_scenario(a.scenario, a.deployment)
-            eff = Path(src).with_suffix(".effective.yaml")
-            federation.check_scenario(a.build, src, effective=eff)
-            extra = [x for x, on in (("--quiet", a.quiet), ("--no-plots", a.no_plots)) if on]
-            info = federation.check_scenario(a.build, eff)
-            # One domain for every host's part, locked here for the run's life.
-            try:
-                dom, lock, note = take_domain(a.build, a.domain, scenario_sets_domain(src), a.out or "(on each host)",
-                                              info, eff, None, a.quiet)
-                if note:
-                    print(f"aar run: {note}; took the free domain {dom} instead", file=sys.stderr)
-            except domains.DomainBusy as e:
-                print(f"aar run: {e}\naar run: nothing was started.", file=sys.stderr)
-                sys.exit(2)
-            extra += ["--domain", str(dom)]
-            print(f"aar run: DDS domain {dom} for every host", file=sys.stderr)
-            try:
-                sys.exit(hosts.ssh_all(hosts.Deployment(eff), a.scenario, a.deployment, a.out, extra))
-            finally:
-                lock.release()
+        all_hosts = "netns" if a.all_hosts_netns else "ssh" if a.all_hosts_ssh else None
+        clash = [o for o, on in (("--all-hosts-netns", a.all_hosts_netns), ("--host", a.host),
+                                 ("--in-process", a.in_process), ("--view", a.view)) if on]
+        if a.all_hosts_ssh and clash:
+            print(f"aar run: --all-hosts-ssh cannot go with {', '.join(clash)} (it starts every host's part of a DDS "
+                  "federation on that host)\naar run: nothing was started.", file=sys.stderr)
+            sys.exit(2)
         code, run_dir, summary = run_one(a.build, a.scenario, a.out, a.domain, a.quiet, not a.no_plots, a.debug,
                                          host=a.host, deployment=a.deployment,
-                                         all_hosts="netns" if a.all_hosts_netns else None, netns_tag=a.netns_tag,
+                                         all_hosts=all_hosts, netns_tag=a.netns_tag,
                                          in_process=a.in_process, netns_topology=a.netns_topology, pace=a.pace,
                                          view=True if a.view else "scenario")
         sys.exit(code)
@@ -482,13 +473,6 @@ def main():
         print(f"{a.scenario}: valid; {len(info['roster'])} participants: "
               + ", ".join(e["name"] for e in info["roster"]))
         sys.exit(0)
-    if a.cmd == "campaign" and not (a.slurm or a.resume):
-        given = [o for o, v in (("--partition", a.partition), ("--time", a.time), ("--array-max", a.array_max),
-                                ("--sbatch-arg", a.sbatch_arg), ("--slurm-wait", a.slurm_wait)) if v]
-        if given:
-            print(f"aar campaign: {', '.join(given)} without --slurm: add --slurm to submit the campaign to Slurm",
-                  file=sys.stderr)
-            sys.exit(2)
     if a.cmd in ("campaign-status", "campaign-task") or (a.cmd == "campaign" and (a.slurm or a.resume)):
         import slurm
         if a.cmd == "campaign-status":

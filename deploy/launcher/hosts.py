@@ -16,9 +16,11 @@ them; aar-scenario --json reports each entry's host. Then:
                                                       inside them; needs root): how the tests
                                                       run 3 hosts
   deploy/aar run SCEN [--deployment D] --all-hosts-ssh
-                                                      `ssh HOST deploy/aar run ... --host NAME`
-                                                      for every host (same checkout path on
-                                                      each; the run folders stay on the hosts)
+                                                      every host's part on that host over ssh
+                                                      (ssh_hosts.py, ssh_part.py): build there
+                                                      when not current, the part's files
+                                                      streamed back into the run folder, every
+                                                      host torn down with the run or its session
   deploy/aar run SCEN [--deployment D]               every host's part here, on loopback
 
 Discovery without multicast: with deployment.discovery_server set, the launcher starts
@@ -34,7 +36,6 @@ import os
 import re
 import signal
 import subprocess
-import sys
 import tempfile
 import time
 from pathlib import Path
@@ -175,7 +176,7 @@ class Netns:
     Routed is the default when the deployment names a discovery server: the run then
     shows that it needs no multicast."""
 
-    def __init__(self, dep, tag=None, routed=None):
+    def __init__(self, dep, tag=None, routed=None, controller=None):
         if os.geteuid() != 0:
             raise DeploymentError("--all-hosts-netns needs root (ip netns)")
         if subprocess.run(["ip", "-V"], capture_output=True).returncode != 0:
@@ -194,6 +195,10 @@ class Netns:
             mid = f"ip netns exec {self.bridge}"
             if self.routed:
                 _sh(f"{mid} sysctl -qw net.ipv4.ip_forward=1")
+                # Its loopback up: a namespace without any address has no local routing
+                # table, and then the kernel takes every neighbour for a broadcast address
+                # (NOARP, ff:ff:ff:ff:ff:ff): UDP still arrives, TCP drops such frames.
+                _sh(f"{mid} ip link set lo up")
             else:
                 _sh(f"{mid} ip link add br0 type bridge")
                 _sh(f"{mid} ip link set br0 up")
@@ -221,9 +226,28 @@ class Netns:
                     _sh(f"{mid} ip link set {b} up")
                 self.ns[h] = ns
                 self.links[h] = a
+            if controller:
+                self._controller(dep, controller, mid)
         except BaseException:
             self.close()
             raise
+
+    def _controller(self, dep, address, mid):
+        """A veth from the namespace of the caller to the router (routed topology): the
+        caller gets `address`/32 and a route to every host, so it reaches them as a remote
+        machine would (the ssh tests' coordinator). Removed with the router namespace."""
+        if not self.routed:
+            raise DeploymentError("a controller link needs the routed topology")
+        here, there = f"vc-{self.tag}", f"vcr-{self.tag}"
+        _sh(f"ip link add {here} type veth peer name {there} netns {self.bridge}")
+        self.controller_link = here
+        _sh(f"ip addr add {address}/32 dev {here}")
+        _sh(f"ip link set {here} up")
+        _sh(f"{mid} sysctl -qw net.ipv4.conf.{there}.proxy_arp=1")
+        _sh(f"{mid} ip link set {there} up")
+        _sh(f"{mid} ip route add {address}/32 dev {there}")
+        for h in dep.order:
+            _sh(f"ip route add {dep.address(h)}/32 dev {here}")
 
     def prefix(self, host):
         return ["ip", "netns", "exec", self.ns[host]]
@@ -234,6 +258,9 @@ class Netns:
         return int(p.stdout.strip() or 0)
 
     def close(self):
+        if getattr(self, "controller_link", None):
+            subprocess.run(["ip", "link", "del", self.controller_link], capture_output=True)
+            self.controller_link = None
         for ns in reversed(getattr(self, "_made", [])):
             # Anything still running in a namespace this run created was started by it.
             pids = subprocess.run(["ip", "netns", "pids", ns], capture_output=True, text=True).stdout.split()
@@ -244,23 +271,3 @@ class Netns:
                     pass
             subprocess.run(["ip", "netns", "del", ns], capture_output=True)
         self._made = []
-
-
-def ssh_all(dep, scenario, deployment_file, out, extra):
-    """Starts `deploy/aar run SCEN --host NAME` on every host over ssh and waits.
-    Returns the worst exit code. The run folders stay on the hosts (--out)."""
-    procs = []
-    for h in dep.order:
-        dest = dep.hosts[h].get("ssh") or dep.address(h)
-        cmd = f"cd {ROOT} && deploy/aar run {scenario} --host {h}" + \
-              (f" --deployment {deployment_file}" if deployment_file else "") + \
-              (f" --out {out}" if out else "") + "".join(f" {x}" for x in extra)
-        print(f"aar run: {h}: ssh {dest} '{cmd}'", file=sys.stderr)
-        procs.append((h, subprocess.Popen(["ssh", "-o", "BatchMode=yes", dest, cmd])))
-    worst = 0
-    for h, p in procs:
-        c = p.wait()
-        if c != 0:
-            print(f"aar run: host {h} exited {c}", file=sys.stderr)
-            worst = worst or c
-    return worst

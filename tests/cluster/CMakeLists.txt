@@ -23,3 +23,12 @@ if(TARGET aar_federation AND TARGET aar_scenario AND TARGET aar_time_master AND 
   set_tests_properties(Cluster.SlurmCampaignDds PROPERTIES TIMEOUT 900 LABELS cluster
     SKIP_RETURN_CODE ${AAR_CLUSTER_SKIP})
 endif()
+# Federations over ssh (deploy/launcher/ssh_hosts.py): an sshd in each of three routed
+# network namespaces (hosts.Netns), started and stopped by test_ssh.py; DDS domain 229.
+if(TARGET aar_scenario AND TARGET aar_time_master AND TARGET aar_atmosphere AND TARGET aar_tanker
+   AND TARGET aar_receiver_exe AND TARGET aar_sensor AND TARGET aar_guidance)
+  add_test(NAME Cluster.SshFederation
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_ssh.py ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+  set_tests_properties(Cluster.SshFederation PROPERTIES TIMEOUT 900 LABELS cluster
+    SKIP_RETURN_CODE ${AAR_CLUSTER_SKIP})
+endif()
