@@ -10,11 +10,14 @@
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastdds/dds/log/Log.hpp>
+#include <fastdds/rtps/transport/test_UDPv4TransportDescriptor.h>
 #include <spdlog/spdlog.h>
 
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <mutex>
 #include <sstream>
@@ -370,6 +373,100 @@ Security security_for(const Scenario& sc, const std::string& name, std::shared_p
   return s;
 }
 
+namespace {
+
+// ---- test hooks: losses on the wire (tests/foundation/test_losses.cpp; never set in a run) ----
+
+std::atomic<uint64_t> g_lost_data{0}, g_lost_subscriptions{0};
+
+// The RTPS submessages of a message: calls f(id, flags, little_endian, body, length) for each.
+template <class F>
+void for_each_submessage(const eprosima::fastrtps::rtps::CDRMessage_t& m, F&& f) {
+  uint32_t pos = 20;  // "RTPS", version, vendor, GUID prefix
+  while (pos + 4 <= m.length) {
+    const uint8_t id = m.buffer[pos], flags = m.buffer[pos + 1];
+    const bool le = flags & 0x01;
+    const uint16_t len = le ? static_cast<uint16_t>(m.buffer[pos + 2] | m.buffer[pos + 3] << 8)
+                            : static_cast<uint16_t>(m.buffer[pos + 2] << 8 | m.buffer[pos + 3]);
+    pos += 4;
+    if (pos + len > m.length) return;
+    f(id, le, m.buffer + pos, len);
+    if (len == 0) return;  // the last submessage extends to the end
+    pos += len;
+  }
+}
+
+uint32_t read_u32(const uint8_t* b, bool le) {
+  return le ? (b[0] | b[1] << 8 | b[2] << 16 | static_cast<uint32_t>(b[3]) << 24)
+            : (static_cast<uint32_t>(b[0]) << 24 | b[1] << 16 | b[2] << 8 | b[3]);
+}
+
+// AAR_TEST_DROP_DATA_SN=N: every user writer's sample of sequence number N is lost the
+// first time it is sent to one reader (a DATA submessage of a user entity, kind 0x02 or
+// 0x03, is dropped once per writer GUID); the writer's heartbeat makes the reader ask
+// for it again. AAR_TEST_DROP_SUBSCRIPTIONS_S=T: this participant's reader
+// announcements (SEDP DATA(r)) are lost during its first T seconds, so that every other
+// participant matches its readers late (after the samples were written). Either hook
+// replaces the profile's transports with Fast DDS's test UDPv4 transport (UDP only).
+void install_loss_hooks(dds::DomainParticipantQos& pq) {
+  const char* sn = std::getenv("AAR_TEST_DROP_DATA_SN");
+  const char* subs = std::getenv("AAR_TEST_DROP_SUBSCRIPTIONS_S");
+  if (!sn && !subs) return;
+  using eprosima::fastrtps::rtps::CDRMessage_t;
+  auto d = std::make_shared<eprosima::fastdds::rtps::test_UDPv4TransportDescriptor>();
+  if (sn) {
+    const uint32_t n = static_cast<uint32_t>(std::strtoul(sn, nullptr, 10));
+    auto mtx = std::make_shared<std::mutex>();
+    auto lost = std::make_shared<std::set<std::array<uint8_t, 16>>>();
+    d->drop_data_messages_filter_ = [n, mtx, lost](CDRMessage_t& m) {
+      // m.pos: the DATA body (extraFlags 2, octetsToInlineQos 2, readerId 4, writerId 4, writerSN 8).
+      if (m.pos < 4 || m.pos + 20 > m.length) return false;
+      const uint8_t* b = m.buffer + m.pos;
+      const bool le = m.buffer[m.pos - 3] & 0x01;
+      const uint8_t kind = b[11];
+      if (kind != 0x02 && kind != 0x03) return false;  // builtin (discovery) writers
+      if (read_u32(b + 12, le) != 0 || read_u32(b + 16, le) != n) return false;
+      std::array<uint8_t, 16> guid{};
+      std::copy(m.buffer + 8, m.buffer + 20, guid.begin());
+      std::copy(b + 8, b + 12, guid.begin() + 12);
+      std::lock_guard<std::mutex> g(*mtx);
+      if (!lost->insert(guid).second) return false;  // lost once; the repair goes through
+      ++g_lost_data;
+      return true;
+    };
+  }
+  if (subs) {
+    const double t = std::strtod(subs, nullptr);
+    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(t);
+    d->messages_filter_ = [until](CDRMessage_t& m) {
+      if (std::chrono::steady_clock::now() >= until) return false;
+      bool sub = false;
+      for_each_submessage(m, [&](uint8_t id, bool le, const uint8_t* body, uint16_t len) {
+        // DATA (0x15) from the SEDP subscriptions writer (entity id 0x000004c2).
+        if (id == 0x15 && len >= 12 && read_u32(body + 8, false) == 0x000004c2) sub = true;
+        (void)le;
+      });
+      if (sub) ++g_lost_subscriptions;
+      return sub;
+    };
+  }
+  pq.transport().use_builtin_transports = false;
+  pq.transport().user_transports.clear();
+  pq.transport().user_transports.push_back(d);
+}
+
+}  // namespace
+
+std::string loss_hook_summary() {
+  std::string s;
+  if (std::getenv("AAR_TEST_DROP_DATA_SN"))
+    s += "test hook AAR_TEST_DROP_DATA_SN: " + std::to_string(g_lost_data.load()) + " sample(s) lost on the wire";
+  if (std::getenv("AAR_TEST_DROP_SUBSCRIPTIONS_S"))
+    s += std::string(s.empty() ? "" : "; ") + "test hook AAR_TEST_DROP_SUBSCRIPTIONS_S: " +
+         std::to_string(g_lost_subscriptions.load()) + " reader announcement message(s) lost on the wire";
+  return s;
+}
+
 Participant::Participant(int domain, const std::string& qos_profile, const std::string& name,
                          const Security& security)
     : secure_(security.enabled), name_(name) {
@@ -381,6 +478,7 @@ Participant::Participant(int domain, const std::string& qos_profile, const std::
     throw DdsError("profile '" + std::string(qos::participant) + "' missing in " + path);
   }
   pq.name(name);
+  install_loss_hooks(pq);
   if (security.enabled) {
     // Property names: Fast DDS 2.x docs, "Security" (DDS:Auth:PKI-DH, DDS:Access:Permissions,
     // DDS:Crypto:AES-GCM-GMAC); values are file:// URIs.
@@ -543,6 +641,29 @@ std::string handle_to_string(const dds::InstanceHandle_t& h) {
     s += buf;
   }
   return s;
+}
+
+}  // namespace aar
+
+namespace aar {
+
+ProcCounters ProcCounters::now() {
+  ProcCounters c;
+  std::error_code ec;
+  for (const auto& t : std::filesystem::directory_iterator("/proc/self/task", ec)) {
+    std::FILE* f = std::fopen((t.path() / "status").c_str(), "r");
+    if (!f) continue;  // a thread that ended meanwhile
+    char line[256];
+    while (std::fgets(line, sizeof line, f)) {
+      unsigned long long v = 0;
+      if (std::sscanf(line, "voluntary_ctxt_switches: %llu", &v) == 1) c.voluntary += v;
+      else if (std::sscanf(line, "nonvoluntary_ctxt_switches: %llu", &v) == 1) c.involuntary += v;
+    }
+    std::fclose(f);
+  }
+  timespec ts{};
+  if (clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts) == 0) c.cpu_s = static_cast<double>(ts.tv_sec) + ts.tv_nsec * 1e-9;
+  return c;
 }
 
 }  // namespace aar

@@ -129,8 +129,11 @@ class DdsRuntime {
   // Profile of steps 0 .. end - 1 [s]: in the step call (model + writes), DDS writes,
   // draining inputs, writing StepDone, waiting on the WaitSet (before INIT counted apart).
   double step_s_ = 0.0, write_s_ = 0.0, take_s_ = 0.0, report_s_ = 0.0, wait_s_ = 0.0, wait_start_s_ = 0.0;
-  uint64_t writes_ = 0, wakeups_ = 0, takes_ = 0, idle_wakeups_ = 0;
+  uint64_t writes_ = 0, wakeups_ = 0, takes_ = 0, idle_wakeups_ = 0, ticks_ = 0, reports_ = 0, held_ = 0;
+  double held_s_ = 0.0;  // time spent at the window's end, waiting for the master's next grant
+  Clock::time_point held_since_{};
   Clock::time_point t_first_step_ = Clock::now();
+  ProcCounters proc_first_step_ = ProcCounters::now();  // the process's context switches and CPU at step 0
 };
 
 dds::ReadCondition* DdsRuntime::attach_reader(dds::DataReader* r, bool control) {
@@ -274,6 +277,7 @@ void DdsRuntime::send(const msg::StepDone& d) {
   msg::StepDone copy = d;
   write_sample(done_writer_, copy);
   report_s_ += seconds(Clock::now() - t0);
+  ++reports_;
 }
 
 int DdsRuntime::run_loop() {
@@ -372,6 +376,7 @@ int DdsRuntime::run_loop() {
       }
       unchecked_ticks_[writer_id(info)] = t;
       newest_tick_ = t;
+      ++ticks_;
     });
     // Acted on once every roster participant is identified: every writer of a Tick of
     // this run must be the time master (the newest Tick counts).
@@ -398,6 +403,8 @@ int DdsRuntime::run_loop() {
       if (held && core_->limit() > limit_before) {  // we were held at the window's end
         waiting_since = Clock::now();
         warned_waiting = false;
+        held_s_ += seconds(waiting_since - held_since_);
+        ++held_;
       }
       switch (a.kind) {
         case lockstep::Participant::TickAction::abort:
@@ -456,7 +463,9 @@ int DdsRuntime::run_loop() {
       if (*k == 0) {  // the profile covers steps 0 .. end - 1
         t_first_step_ = Clock::now();
         write_s_ = take_s_ = wait_s_ = report_s_ = 0.0;
-        writes_ = wakeups_ = takes_ = idle_wakeups_ = 0;
+        writes_ = wakeups_ = takes_ = idle_wakeups_ = ticks_ = reports_ = held_ = 0;
+        held_s_ = 0.0;
+        proc_first_step_ = ProcCounters::now();
       }
       const auto t0 = Clock::now();
       std::string err = core_->call_step(*k);
@@ -470,6 +479,7 @@ int DdsRuntime::run_loop() {
       acted = true;
       if (auto r = core_->stepped(*k, wall)) send(*r);
       waiting_since = Clock::now();
+      if (core_->done_step() > core_->limit()) held_since_ = waiting_since;  // at the window's end
       warned_waiting = false;
     }
 
@@ -582,16 +592,28 @@ void DdsRuntime::log_profile(int64_t steps) {
   const double model = std::max(0.0, step_s_ - write_s_);
   const double total = seconds(Clock::now() - t_first_step_);
   const double other = std::max(0.0, total - step_s_ - take_s_ - wait_s_ - report_s_);
+  const ProcCounters pc = ProcCounters::now();
+  const double vol = static_cast<double>(pc.voluntary - proc_first_step_.voluntary) / n;
+  const double invol = static_cast<double>(pc.involuntary - proc_first_step_.involuntary) / n;
+  const double cpu = (pc.cpu_s - proc_first_step_.cpu_s) / n;
   log_->info("profile per step over {} steps: model {:.1f} us, DDS writes {:.1f} us ({:.2f} samples), DDS takes "
-             "{:.1f} us ({:.2f} samples), StepDone {:.1f} us, waiting {:.1f} us ({:.2f} wake-ups, {:.2f} of them idle), other {:.1f} us; wall {:.1f} us",
+             "{:.1f} us ({:.2f} samples), StepDone {:.1f} us ({:.2f} sent), waiting {:.1f} us ({:.2f} wake-ups, {:.2f} "
+             "of them idle; {:.2f} Ticks taken; held at the window's end {:.3f} times, {:.1f} us), other {:.1f} us; wall "
+             "{:.1f} us; process: CPU {:.1f} us, context switches {:.2f} voluntary (every thread) + {:.2f} involuntary",
              steps, model / n * 1e6, write_s_ / n * 1e6, writes_ / n, take_s_ / n * 1e6, takes_ / n, report_s_ / n * 1e6,
-             wait_s_ / n * 1e6, wakeups_ / n, idle_wakeups_ / n, other / n * 1e6, total / n * 1e6);
+             reports_ / n, wait_s_ / n * 1e6, wakeups_ / n, idle_wakeups_ / n, ticks_ / n, held_ / n, held_s_ / n * 1e6,
+             other / n * 1e6,
+             total / n * 1e6, cpu * 1e6, vol, invol);
   if (run_dir_.empty()) return;
   std::ofstream f(run_dir_ / (self_.name + "_profile.json"));
   f << "{\"steps\": " << steps << ", \"model_us\": " << model / n * 1e6 << ", \"write_us\": " << write_s_ / n * 1e6
     << ", \"samples_per_step\": " << writes_ / n << ", \"take_us\": " << take_s_ / n * 1e6 << ", \"received_per_step\": " << takes_ / n
     << ", \"stepdone_us\": " << report_s_ / n * 1e6 << ", \"wait_us\": " << wait_s_ / n * 1e6
-    << ", \"wakeups_per_step\": " << wakeups_ / n << ", \"idle_wakeups_per_step\": " << idle_wakeups_ / n << ", \"other_us\": " << other / n * 1e6
+    << ", \"wakeups_per_step\": " << wakeups_ / n << ", \"idle_wakeups_per_step\": " << idle_wakeups_ / n
+    << ", \"ticks_per_step\": " << ticks_ / n << ", \"stepdones_per_step\": " << reports_ / n
+    << ", \"held_per_step\": " << held_ / n << ", \"held_us\": " << held_s_ / n * 1e6
+    << ", \"cpu_us\": " << cpu * 1e6 << ", \"ctx_voluntary_per_step\": " << vol
+    << ", \"ctx_involuntary_per_step\": " << invol << ", \"other_us\": " << other / n * 1e6
     << ", \"wall_us\": " << total / n * 1e6 << "}\n";
 }
 
@@ -642,6 +664,7 @@ int run_node(int argc, char** argv, const std::string& role, NodeFactory factory
       auto node = factory();
       DdsRuntime rt(sc, self, args.run_dir, log, dds, *node, args.debug);
       int code = rt.run();
+      if (const std::string hooks = loss_hook_summary(); !hooks.empty()) log->warn("{}", hooks);
       if (sec.enabled && code != kRecreate && !args.run_dir.empty()) {
         nlohmann::json j;
         j["participant"] = self.name;

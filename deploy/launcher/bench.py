@@ -514,7 +514,9 @@ def _profiles(run_dir):
 PROFILE_COLUMNS = [("model_us", "model us"), ("write_us", "writes us"), ("samples_per_step", "written"),
                    ("take_us", "takes us"), ("received_per_step", "received"), ("stepdone_us", "StepDone us"),
                    ("wait_us", "wait us"), ("wakeups_per_step", "wake-ups"),
-                   ("idle_wakeups_per_step", "idle wake"), ("other_us", "other us"),
+                   ("idle_wakeups_per_step", "idle wake"), ("ticks_per_step", "Ticks"),
+                   ("stepdones_per_step", "StepDones"), ("held_us", "held us"), ("ctx_voluntary_per_step", "ctx vol"),
+                   ("ctx_involuntary_per_step", "ctx invol"), ("cpu_us", "CPU us"), ("other_us", "other us"),
                    ("wall_us", "wall us")]
 
 
@@ -530,7 +532,9 @@ def print_profiles(label, runs):
     if not names:
         return
     print(f"\nper-step profile, {label} (median over repeats; us per step; written / received: samples per "
-          f"step; wake-ups: WaitSet returns per step)")
+          f"step; wake-ups: WaitSet returns per step; Ticks: taken (the master: published), StepDones: sent (the "
+          f"master: taken); ctx vol / invol: the process's context switches per step, every thread; CPU: the "
+          f"process's CPU per step)")
     print(f"{'participant':>12} | " + " | ".join(f"{h:>11}" for _, h in PROFILE_COLUMNS))
     tot = {k: [] for k, _ in PROFILE_COLUMNS}
     for n in names:

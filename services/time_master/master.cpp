@@ -119,6 +119,25 @@ void TimeMaster::write_refusals() {
 void TimeMaster::publish(const msg::Tick& t) {
   msg::Tick copy = t;
   write_sample(tick_writer_, copy);
+  ++ticks_out_;
+}
+
+// Messages and wake-ups of the master per step, from the first grant to STOP.
+void TimeMaster::write_profile(uint32_t steps) {
+  if (steps == 0) return;
+  const double n = steps;
+  const ProcCounters pc = ProcCounters::now();
+  const double vol = static_cast<double>(pc.voluntary - proc_first_grant_.voluntary) / n;
+  const double invol = static_cast<double>(pc.involuntary - proc_first_grant_.involuntary) / n;
+  const double cpu = (pc.cpu_s - proc_first_grant_.cpu_s) / n;
+  log_->info("profile per step over {} steps: {:.2f} Ticks published, {:.2f} StepDones taken, {:.2f} wake-ups; "
+             "process: CPU {:.1f} us, context switches {:.2f} voluntary (every thread) + {:.2f} involuntary",
+             steps, ticks_out_ / n, dones_in_ / n, polls_ / n, cpu * 1e6, vol, invol);
+  if (run_dir_.empty()) return;
+  std::ofstream(run_dir_ / (self_.name + "_profile.json"))
+      << "{\"steps\": " << steps << ", \"ticks_per_step\": " << ticks_out_ / n << ", \"stepdones_per_step\": "
+      << dones_in_ / n << ", \"wakeups_per_step\": " << polls_ / n << ", \"cpu_us\": " << cpu * 1e6
+      << ", \"ctx_voluntary_per_step\": " << vol << ", \"ctx_involuntary_per_step\": " << invol << "}\n";
 }
 
 // Reads Joins, StepDones and status changes into the core. Returns a non-empty abort
@@ -126,6 +145,7 @@ void TimeMaster::publish(const msg::Tick& t) {
 std::string TimeMaster::poll(double timeout_s) {
   dds::ConditionSeq active;
   waitset_.wait(active, eprosima::fastrtps::Duration_t(timeout_s));
+  ++polls_;
   if (interrupted_) return "the time master was interrupted (signal)";
 
   std::string failure;
@@ -157,6 +177,7 @@ std::string TimeMaster::poll(double timeout_s) {
   take_all<msg::StepDone>(done_reader_, [&](const msg::StepDone& d, const dds::SampleInfo& info) {
     std::string refusal;
     std::string f = core_->on_done(d, writer_id(info.publication_handle), &refusal);
+    ++dones_in_;
     log_refusal(refusal);
     if (failure.empty()) failure = f;
   });
@@ -212,6 +233,7 @@ int TimeMaster::abort_run(const std::string& reason) {
 int TimeMaster::run() {
   int code = run_loop();
   write_refusals();
+  if (const std::string hooks = loss_hook_summary(); !hooks.empty()) log_->warn("{}", hooks);
   return code;
 }
 
@@ -312,10 +334,13 @@ int TimeMaster::run_loop() {
     if (a.kind == lockstep::Master::Action::publish && a.tick.state() == msg::RUN_STEP && !granted) {
       granted = true;
       step_us_.start(now());  // the first grant
+      ticks_out_ = dones_in_ = polls_ = 0;
+      proc_first_grant_ = ProcCounters::now();
     }
     if (a.kind == lockstep::Master::Action::stop) {
       const double wall = seconds_since(t_run);
       publish(a.tick);
+      write_profile(end);
       record_result(exit_code::ok, "", wall);
       log_->info("summary: {} steps, simulated {:.3f} s, wall {:.3f} s, {:.1f} steps/s, real-time factor {:.2f}, "
                  "{} re-grants",

@@ -65,6 +65,10 @@ class TimeMaster {
   dds::WaitSet waitset_;
   std::vector<std::pair<dds::DataReader*, dds::ReadCondition*>> read_conditions_;
   StepTimes step_us_;  // wall time per step (run_record.h)
+  // Profile from the first grant to STOP (<run_dir>/<name>_profile.json, BENCH.md).
+  uint64_t ticks_out_ = 0, dones_in_ = 0, polls_ = 0;
+  ProcCounters proc_first_grant_{};
+  void write_profile(uint32_t steps);
   std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
 };
 

@@ -46,3 +46,13 @@ gtest_discover_tests(aar_owners_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 30
 add_executable(aar_key_filter_tests test_key_filter.cpp)
 target_link_libraries(aar_key_filter_tests PRIVATE aar_common GTest::gtest_main)
 gtest_discover_tests(aar_key_filter_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 LABELS foundation)
+
+# Losses on the wire (a lost sample repaired under the shipped heartbeats; the participant
+# whose readers match last still gets everything): real processes, UDP, Fast DDS's test
+# transport through the hooks of common/src/dds.cpp. Domains 88-89.
+add_executable(aar_loss_tests test_losses.cpp)
+target_link_libraries(aar_loss_tests PRIVATE aar_common aar_test_participant_node GTest::gtest_main)
+target_include_directories(aar_loss_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(aar_loss_tests PRIVATE AAR_TEST_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+add_dependencies(aar_loss_tests aar_time_master aar_test_participant)
+gtest_discover_tests(aar_loss_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS foundation RUN_SERIAL TRUE)

@@ -206,4 +206,18 @@ size_t take_all(dds::DataReader* r, F&& f) {
 
 std::string handle_to_string(const dds::InstanceHandle_t& h);
 
+/// This process's context switches (voluntary + involuntary, summed over every thread:
+/// Fast DDS's receive and event threads included, from /proc/self/task/*/status) and its
+/// CPU time (user + system), for the per-step profiles (deploy/launcher/BENCH.md): a
+/// voluntary switch is a thread going to sleep, i.e. one wake-up.
+/// Test hooks only (AAR_TEST_DROP_DATA_SN, AAR_TEST_DROP_SUBSCRIPTIONS_S; dds.cpp): what
+/// they made lose on the wire in this process, "" when none is set.
+std::string loss_hook_summary();
+
+struct ProcCounters {
+  uint64_t voluntary = 0, involuntary = 0;
+  double cpu_s = 0.0;
+  static ProcCounters now();
+};
+
 }  // namespace aar
