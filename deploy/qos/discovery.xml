@@ -61,9 +61,16 @@
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
+      <!-- nackSupressionDuration 50 ms (every writer), not Fast DDS's 0: after every sample
+           sent to a reliable reader Fast DDS 2.9 (re)starts that reader's NACK-suppression
+           timer, and a timer started from idle wakes the participant's event thread; at 0 it
+           expires at once, so every delivery cost one more thread wake-up in the writing
+           process. At 50 ms one wake-up serves every sample of that window (a lost sample's
+           NACK is honoured once the window is over; the heartbeats below ask for it anyway).
+           Measured: -30 % context switches, -19 % CPU per step (deploy/launcher/BENCH.md). -->
       <!-- 0.5 s, not 50 ms: a writer heartbeats every matched reader while any sample is
            unacknowledged, i.e. always in a run, and every reader answers (idl/PROTOCOL.md "QoS"). -->
-      <times><heartbeatPeriod><sec>0</sec><nanosec>500000000</nanosec></heartbeatPeriod></times>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>500000000</nanosec></heartbeatPeriod><nackSupressionDuration><sec>0</sec><nanosec>50000000</nanosec></nackSupressionDuration></times>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_writer>
     <data_reader profile_name="aar_data_reader">
@@ -93,7 +100,7 @@
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
-      <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod></times>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod><nackSupressionDuration><sec>0</sec><nanosec>50000000</nanosec></nackSupressionDuration></times>
     </data_writer>
     <data_reader profile_name="aar_control_reader">
       <topic>
@@ -122,7 +129,7 @@
         </liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
-      <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod></times>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod><nackSupressionDuration><sec>0</sec><nanosec>50000000</nanosec></nackSupressionDuration></times>
     </data_writer>
     <data_reader profile_name="aar_done_reader">
       <topic>
