@@ -429,7 +429,7 @@ def main():
     b.add_argument("--duration", type=float,
                    help="scaling: simulated s per run (10); federation: override the scenario's duration")
     b.add_argument("--window", type=int,
-                   help="run.window_steps of the window-mode figures (lockstep, federation: 8; soak: 1; 1: none)")
+                   help="run.window_steps of the window-mode figures (lockstep: 8; federation: the scenario's own, default.yaml 16; soak: 1; 1: none)")
     b.add_argument("--secure", action="store_true", help="lockstep: plain vs DDS Security")
     b.add_argument("--seeds", type=int, default=2, help="campaign: seeds (runs) per measured campaign")
     b.add_argument("--jobs", type=int, help="campaign: runs at once (default: cores)")
@@ -501,7 +501,7 @@ def main():
         if a.what in ("scale", "scaling"):
             sys.exit(bench.scale(a.build, a.duration or 10.0, run_one, repeats=rep or 3))
         if a.what == "federation":
-            sys.exit(bench.federation_bench(a.build, rep or 3, a.duration, 8 if a.window is None else a.window))
+            sys.exit(bench.federation_bench(a.build, rep or 3, a.duration, a.window))
         if a.what == "campaign":
             sys.exit(bench.campaign_bench(a.build, run_one, rep or 2, a.seeds, a.jobs, attempts=a.attempts))
         if a.what == "teardown":

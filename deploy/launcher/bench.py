@@ -562,11 +562,14 @@ def _scenario_with(src, dst, run=None, mutate=None):
 
 # ---------------------------------------------------------------- federation
 
-def federation_bench(build, repeats=3, duration=None, window=8, scenario=DEFAULT_SCENARIO):
+def federation_bench(build, repeats=3, duration=None, window=None, scenario=DEFAULT_SCENARIO):
     m = missing(build, SERVICES + ["aar-federation"])
     if m:
         print(f"aar bench federation: {m}", file=sys.stderr)
         return 2
+    if window is None:  # the window the scenario ships (default.yaml: 16 since 2026-12-18, 8 before)
+        import yaml
+        window = int(((yaml.safe_load(Path(scenario).read_text()) or {}).get("run") or {}).get("window_steps", 1))
     header("federation")
     use_w = window if (window and window > 1 and schema_has(build, "run.window_steps")) else None
     if window and window > 1 and not use_w:
@@ -625,7 +628,8 @@ def federation_bench(build, repeats=3, duration=None, window=8, scenario=DEFAULT
         wall = med([r["wall_s"] for r in ok[label]])
         rtf, rr = ratio(sim, wall), ratio(wall, inproc_wall)
         print(f"targets, {label}: x{rtf:.1f} real time (target >= 50: {met(rtf, rtf >= 50)}), "
-              f"{rr:.2f} x in-process (target <= 2: {met(rr, rr <= 2)})")
+              f"{rr:.2f} x in-process (target <= 2: {met(rr, rr <= 2)}; issue 18: >= 30 x real time "
+              f"{met(rtf, rtf >= 30)}, <= 3 x in-process {met(rr, rr <= 3)})")
 
     ref = next((r for r in ok["distributed W=1"]), None)
     for label, _, _ in modes[1:]:

@@ -7,7 +7,7 @@
 name: default
 description: Table 1 condition, F-16, Strategy 2, small turbulence, bow wave and wake, 5 attempts
 seed: 1
-run: {window_steps: 8, dt_s: 0.01, duration_s: 260}
+run: {window_steps: 16, dt_s: 0.01, duration_s: 260}
 atmosphere:
   turbulence: {level: small}
   wake: {enabled: true}
