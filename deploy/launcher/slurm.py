@@ -401,10 +401,14 @@ def follow(out, wait=False, interval=10.0):
     n = len(plan["grid"])
     latest = len(plan["submissions"]) - 1
     tasks = counts = None
+    # The status files on the shared file system: every second for up to 100 tasks, less
+    # often for more (at most every `interval`), so a big array does not load the server.
+    file_poll = min(interval, max(1.0, len(plan["submissions"][latest]["tasks"]) / 100.0))
     try:
         while True:
-            # squeue once per `interval` (it costs slurmctld an RPC); the result and status files
-            # (the shared file system) every second: a finished array is gathered at once.
+            # squeue once per `interval` (it costs slurmctld an RPC), and at once when every task's
+            # status file says it has ended; the files every file_poll s: a finished array is
+            # gathered at once.
             now = time.monotonic()
             sub = plan["submissions"][latest]
             ended = all((_read_json(_status_path(out, latest, k)) or {}).get("end") for k in range(len(sub["tasks"])))
@@ -415,7 +419,7 @@ def follow(out, wait=False, interval=10.0):
                 for t in tasks:
                     if t["sub"] == latest:
                         counts[t["state"]] = counts.get(t["state"], 0) + 1
-            have = sum(1 for i in range(n) if _result_path(out, i).exists())
+            have = _count_results(out)
             active = [t for t in tasks if t["state"] in ACTIVE or t["state"] == "UNKNOWN"]
             key = (have, sorted(counts.items()))
             if key != last or now - last_print > 60 or not active:  # on a change, else once a minute
@@ -427,13 +431,21 @@ def follow(out, wait=False, interval=10.0):
                 print(f"aar campaign-status: {len(active)} array task(s) not ended yet; results are gathered when "
                       f"every task has ended (--wait follows until then)", file=sys.stderr)
                 return EXIT_ACTIVE
-            time.sleep(min(1.0, interval))
+            time.sleep(file_poll)
     except KeyboardInterrupt:
         jobs = " ".join(s["job_id"] for s in plan["submissions"] if s.get("job_id"))
         print(f"\naar campaign-status: stopped following; the array keeps running (follow: deploy/aar "
               f"campaign-status {out} --wait; cancel: scancel {jobs})", file=sys.stderr)
         return 130
     return gather(out, plan, tasks)
+
+
+def _count_results(out):
+    """Runs with a result: one directory listing (the temporary files start with a dot)."""
+    try:
+        return sum(1 for f in os.listdir(Path(out) / "slurm" / "results") if f.startswith("run-"))
+    except OSError:
+        return 0
 
 
 def _progress(plan, tasks, have, n, counts):
