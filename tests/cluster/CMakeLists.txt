@@ -32,3 +32,6 @@ if(TARGET aar_scenario AND TARGET aar_time_master AND TARGET aar_atmosphere AND 
   set_tests_properties(Cluster.SshFederation PROPERTIES TIMEOUT 900 LABELS cluster
     SKIP_RETURN_CODE ${AAR_CLUSTER_SKIP})
 endif()
+# How runs are split over array tasks (no cluster needed).
+add_test(NAME Cluster.SlurmBatching COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_slurm_batching.py)
+set_tests_properties(Cluster.SlurmBatching PROPERTIES LABELS cluster)
