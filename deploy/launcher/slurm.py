@@ -295,6 +295,8 @@ def task_main(build, out, j, run_one):
                     time.sleep(0.05)
                 if _terminating:
                     raise KeyboardInterrupt
+            if code != 0:  # what the launcher printed about it is in the task's log
+                why = f"{why}; log: {out}/slurm/logs/sub{j}-{name}.out"
             rec = campaign.run_record(grid, i, plan["requested"], plan["in_process"], code, wall, rdir, why,
                                       summary)
             rec["slurm_task"] = name

@@ -7,12 +7,13 @@ generated key and configuration in a temporary folder and stops them at the end.
  1. the campaign (2 strategies x 2 turbulence levels x 2 seeds, 4 attempts, in-process
     runs) locally, `--jobs 2`;
  2. the same campaign with `--slurm --array-max 3`: 8 runs in 3 array tasks (batching:
-    3, 3 and 2 runs); once task 0 has finished its first run it is cancelled (scancel
-    JOB_0); `deploy/aar campaign-status DIR --wait` must name that task as cancelled and
-    its two runs without result, exit 1, and gather a campaign.json that counts them as
-    failed;
- 3. `--slurm --resume DIR --slurm-wait` submits only those two runs (one per task), exits 0;
-    the runs already done are not flown again;
+    3, 3 and 2 runs); run 7's scenario file is made invalid before the tasks start (a
+    real failure of that run); once task 0 has finished its first run it is cancelled
+    (scancel JOB_0); `deploy/aar campaign-status DIR --wait` must name task 0 as
+    cancelled with its two runs without result and task 2 as failed with run 7, exit 1,
+    and gather a campaign.json that counts the three as failed;
+ 3. with run 7's scenario put back, `--slurm --resume DIR --slurm-wait` submits only
+    those three runs (one per task), exits 0; the runs already done are not flown again;
  4. the Slurm campaign's campaign.json cells equal the local campaign's, and every run's
     result files equal: bit for bit (events, truth and history CSVs, the effective
     scenario, the atmosphere summary, exit codes), the JSON summaries with their
@@ -163,6 +164,11 @@ count_from_attempt: 2
         plan = run_json(remote / "slurm", "plan.json")
         job = plan["submissions"][0]["job_id"]
         check(plan["submissions"][0]["tasks"] == [[0, 1, 2], [3, 4, 5], [6, 7]], "batching: runs 0-2, 3-5, 6-7")
+        # Run 7 (task 2's second run) fails for real: its scenario file is made invalid
+        # before any task has started; it is put back before --resume.
+        scen7 = Path(plan["files"][7])
+        good7 = scen7.read_text()
+        scen7.write_text("run: [this is not a scenario\n")
         status0 = remote / "slurm" / "status" / "sub0-task0.json"
 
         def first_run_done():
@@ -179,19 +185,23 @@ count_from_attempt: 2
         check(re.search(rf"array task {job}_0 CANCELLED.*1 of 3 run\(s\) done; no result for run 1 \(strategy 1, "
                         rf"small, seed 2\); run 2 \(strategy 1, light, seed 1\)", p.stderr) is not None,
               "the cancelled task is named, with its two runs without result")
-        check("--resume" in p.stderr, "the way to fly them again is named (--resume)")
+        check(re.search(rf"array task {job}_2 FAILED[^:]*: 2 of 2 run\(s\) done; failed: run 7 \(strategy 2, light, "
+                        rf"seed 2\)", p.stderr) is not None, "the task whose run failed is named, with that run")
+        check("2 run(s) without a result, 1 failed" in p.stderr and "--resume" in p.stderr,
+              "missing and failed runs counted, the way to fly them again named (--resume)")
         c1 = run_json(remote, "campaign.json")
-        check(c1["runs_failed"] == 2 and sum(x["runs_failed"] for x in c1["cells"]) == 2,
-              "campaign.json of the cancelled campaign: 2 runs failed (no result)")
-        kept = {i: (remote / "slurm" / "results" / f"run-{i}.json").stat().st_mtime_ns for i in (0, 3, 4, 5, 6, 7)}
+        check(c1["runs_failed"] == 3 and sum(x["runs_failed"] for x in c1["cells"]) == 3,
+              "campaign.json of the cancelled campaign: 3 runs failed (2 without result, 1 failed)")
+        scen7.write_text(good7)
+        kept = {i: (remote / "slurm" / "results" / f"run-{i}.json").stat().st_mtime_ns for i in (0, 3, 4, 5, 6)}
 
         p = aar("campaign", "--slurm", "--resume", remote, "--slurm-wait", "--keep-timeseries")
         print("\n".join("     " + x for x in p.stderr.splitlines() if x.startswith("aar campaign")))
         check(p.returncode == 0, "--resume --slurm-wait: exit 0")
-        check("2 array tasks for 2 runs" in p.stderr and "6 runs kept from before" in p.stderr,
-              "--resume submits only the 2 missing runs")
+        check("3 array tasks for 3 runs" in p.stderr and "5 runs kept from before" in p.stderr,
+              "--resume submits only the 2 missing runs and the failed one")
         plan = run_json(remote / "slurm", "plan.json")
-        check(plan["submissions"][1]["tasks"] == [[1], [2]], "the resubmission: runs 1 and 2, one per task")
+        check(plan["submissions"][1]["tasks"] == [[1], [2], [7]], "the resubmission: runs 1, 2 and 7, one per task")
         check(all((remote / "slurm" / "results" / f"run-{i}.json").stat().st_mtime_ns == m for i, m in kept.items()),
               "the runs done before were not flown again")
         compare_campaigns(local, remote)
