@@ -87,8 +87,8 @@ class SshSettings:
         if self.identity:
             p = Path(self.identity).expanduser()
             if not p.is_file() or not os.access(p, os.R_OK):
-                raise hosts.DeploymentError(f"{where}.ssh_identity: {self.identity}: no readable file here (the private "
-                                            "key on this machine for ssh -i; empty: ssh's default keys)")
+                raise hosts.DeploymentError(f"{where}.ssh_identity: {self.identity}: no readable file here (the "
+                                            "private key on this machine for ssh -i; empty: ssh's default keys)")
             self.identity = str(p)
 
     def ssh_command(self, remote):
@@ -153,6 +153,7 @@ class Link:
         self.lost = None        # why the connection is considered lost
         self.notes = []
         self.remote_dir = None
+        self.commit = None      # `git describe --dirty` of the host's checkout (build session)
         self.files = {}
         self._partial = b""
         self.proc = subprocess.Popen(s.ssh_command(remote), stdin=subprocess.PIPE, stdout=subprocess.PIPE,
@@ -226,6 +227,8 @@ class Link:
                     self.notes.append(w[2:])
                     if w.startswith("M folder "):
                         self.remote_dir = w[len("M folder "):].split(" on ")[0]
+                    elif w.startswith("M commit "):
+                        self.commit = w[len("M commit "):]
         finally:
             for f in self.files.values():
                 f.close()
@@ -254,6 +257,8 @@ class Link:
         err = self.ssh_stderr()
         if c == NO_CHECKOUT:
             return err or f"no aarsim checkout at {self.s.checkout} (deployment.hosts[].checkout)"
+        if c == SSH_EXIT and not self.heard:
+            return f"ssh {self.s.where().split(',')[0]} failed (ssh exited {c}" + (f": {err}" if err else "") + ")"
         return (f"ssh connection lost (ssh exited {c}" + (f": {err}" if err else "") + ")") if c == SSH_EXIT else \
             (f"ssh_part.py ended without a result (exit {c}" + (f": {err}" if err else "") + ")")
 
@@ -380,6 +385,9 @@ def run_hosts(build, run_dir, eff, info, dep, quiet, plots, debug, domain):
             raise hosts.DeploymentError(f"deployment.discovery_server: host {srv['host']} runs no participant, so no "
                                         "part starts the server there: place a participant on it, or give the "
                                         "address of a server already running")
+        if not shutil.which("ssh"):
+            raise hosts.DeploymentError("--all-hosts-ssh: ssh not found here: install the Debian package "
+                                        "openssh-client (deploy/aar setup)")
         settings = ssh_settings(eff, set(names))
     except hosts.DeploymentError as e:
         print(f"aar run: {e}\naar run: nothing was started.", file=sys.stderr)
@@ -422,6 +430,14 @@ def run_hosts(build, run_dir, eff, info, dep, quiet, plots, debug, domain):
             print(f"aar run: host {h}: build {state}" + (" (waited for another build of that checkout)" if waited
                                                          else ""), file=sys.stderr)
     record["build_wall_s"] = round(time.monotonic() - t0, 2)
+    here = subprocess.run(["git", "-C", str(ROOT), "describe", "--always", "--dirty", "--abbrev=12"],
+                          capture_output=True, text=True).stdout.strip() if shutil.which("git") else ""
+    record["commit_here"] = here or None
+    for h, ln in links.items():
+        record["hosts"][h]["commit"] = ln.commit
+        if ln.commit and here and ln.commit != here:
+            print(f"aar run: WARNING: host {h}'s checkout is at {ln.commit}, this one at {here}: the hosts run "
+                  "different code (the same bits need the same commit, built the same way)", file=sys.stderr)
     if interrupted or bad:
         (run_dir / "hosts.json").write_text(json.dumps(record, indent=1) + "\n")
         print("aar run: nothing was started" + (" (interrupted)" if interrupted else ""), file=sys.stderr)
@@ -456,11 +472,15 @@ def run_hosts(build, run_dir, eff, info, dep, quiet, plots, debug, domain):
             teardown[h] = None
         record["hosts"][h].update(exit_code=ln.code, lost=ln.lost, remote_folder=ln.remote_dir,
                                   wall_s=round(time.monotonic() - ln.t0, 2), notes=ln.notes)
+        # The cause first: a lost connection, then a part whose own participant failed,
+        # then parts that only followed (aborted because of another one, lost the master).
         if ln.lost:
-            failures.append((ln.last_rx, h, f"host {h}", None, ln.lost))
+            failures.append((0, ln.last_rx, h, f"host {h}", None, ln.lost))
         elif ln.code != 0:
             line = launcher_failure_line(ln.console_text())
-            failures.append((ln.last_rx + 1e6, h, f"host {h}", ln.code,
+            follower = line is None or any(x in line for x in ("because of another participant",
+                                                               "lost the time master"))
+            failures.append((2 if follower else 1, ln.last_rx, h, f"host {h}", ln.code,
                              f"its part exited {ln.code}" + (f": {line.split('aar run: ', 1)[1]}" if line else "")))
     record["run_wall_s"] = round(wall, 2)
     (run_dir / "hosts.json").write_text(json.dumps(record, indent=1) + "\n")
@@ -470,7 +490,7 @@ def run_hosts(build, run_dir, eff, info, dep, quiet, plots, debug, domain):
     if interrupted:
         failure = ("interrupted", 130, "Ctrl-C or SIGTERM on the launcher: every host was stopped")
     elif failures:
-        _, h, who, code, why = failures[0]
+        _, _, h, who, code, why = failures[0]
         failure = (who, code, why)
     summary = None
     try:
@@ -482,9 +502,9 @@ def run_hosts(build, run_dir, eff, info, dep, quiet, plots, debug, domain):
         print("aar run: interrupted; every host's part was stopped", file=sys.stderr)
         return 130, run_dir, summary
     if failures:
-        for _, h, who, code, why in failures[1:]:
+        for _, _, h, who, code, why in failures[1:]:
             print(f"aar run: also: {who}: {why}", file=sys.stderr)
-        _, h, who, code, why = failures[0]
+        _, _, h, who, code, why = failures[0]
         print(f"aar run: FAILED: {who}: {why} (its files so far: {run_dir / 'hosts' / h}, its console: "
               f"{links[h].console})", file=sys.stderr)
         return (code if code and code > 0 else 1), run_dir, summary

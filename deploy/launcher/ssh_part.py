@@ -242,6 +242,14 @@ class Part:
         threading.Thread(target=self.read_stdin, daemon=True).start()
         threading.Thread(target=self.watch, daemon=True).start()
         send(f"M folder {self.dir} on {os.uname().nodename}")
+        if self.mode == "build":  # which code this host runs (the same bits need the same code)
+            try:
+                rev = subprocess.run(["git", "-C", str(ROOT), "describe", "--always", "--dirty", "--abbrev=12"],
+                                     capture_output=True, text=True, timeout=30).stdout.strip()
+                if rev:
+                    send(f"M commit {rev}")
+            except (OSError, subprocess.TimeoutExpired):
+                pass
         if self.mode == "run":
             while not self.go.wait(HEARTBEAT_S):
                 send("H")

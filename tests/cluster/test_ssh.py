@@ -12,6 +12,9 @@ remote checkout is this checkout (every namespace shares the file system); the d
 file is deploy/deployments/three-hosts.yaml with these addresses and the ssh keys. Scenario:
 deploy/scenarios/multi-3.yaml (three receivers), DDS domain 229.
 
+  0. Wrong deployment keys (a relative checkout, missing key files, a port out of range),
+     a missing checkout on a host and a refused login: exit 2 before anything starts,
+     naming the key or host.
   1. Same bits: the run over ssh gives truth, history and events files identical to the
      same scenario on one host (here, shared memory and multicast); no host rebuilt (its
      build is current: nothing compiled, build/bin untouched); the participants' logs
@@ -52,6 +55,8 @@ SKIP = 77
 DOMAIN = 229
 ADDR = {"h1": "10.224.0.1", "h2": "10.224.0.2", "h3": "10.224.0.3"}
 CONTROLLER = "10.224.0.254"
+# AAR_SSH_CASES: a comma list of the cases to run (default: all), for work on one of them.
+CASES = set((os.environ.get("AAR_SSH_CASES") or "refused,bits,cut,route,sigint,abort").split(","))
 FILES = [f"{k}-{i}.{'jsonl' if k == 'events' else 'csv'}" for k in ("truth", "history", "events") for i in (1, 2, 3)]
 failures = []
 
@@ -75,7 +80,8 @@ def sh(cmd):
 signal.signal(signal.SIGTERM, lambda *a: sys.exit("SIGTERM"))  # the fixture's cleanup runs (finally)
 if os.geteuid() != 0:
     skip("needs root (ip netns, sshd)")
-for exe in ("/usr/sbin/sshd", shutil.which("ssh") or "/usr/bin/ssh", shutil.which("ssh-keygen") or "/usr/bin/ssh-keygen"):
+for exe in ("/usr/sbin/sshd", shutil.which("ssh") or "/usr/bin/ssh",
+            shutil.which("ssh-keygen") or "/usr/bin/ssh-keygen"):
     if not os.access(exe, os.X_OK):
         skip(f"{exe} not installed (Debian packages openssh-server, openssh-client: deploy/aar setup)")
 if sh("ip netns add aarsshprobe").returncode != 0:
@@ -148,8 +154,9 @@ with tempfile.TemporaryDirectory(prefix="aar-test-ssh-") as d:
             sshd[h] = subprocess.Popen(ns.prefix(h) + ["/usr/sbin/sshd", "-D", "-e", "-f", str(d / "sshd_config"),
                                                       "-o", f"ListenAddress={a}", "-o", f"PidFile={d}/sshd-{h}.pid"],
                                        stderr=open(d / f"sshd-{h}.log", "w"), stdin=subprocess.DEVNULL)
-        ssh = ["ssh", "-T", "-o", "BatchMode=yes", "-o", "ConnectTimeout=2", "-o", f"UserKnownHostsFile={d / 'known_hosts'}", "-o",
-               "StrictHostKeyChecking=yes", "-i", str(d / "id_ed25519"), "-o", "IdentitiesOnly=yes", "-l", "root"]
+        ssh = ["ssh", "-T", "-o", "BatchMode=yes", "-o", "ConnectTimeout=2",
+               "-o", f"UserKnownHostsFile={d / 'known_hosts'}", "-o", "StrictHostKeyChecking=yes",
+               "-i", str(d / "id_ed25519"), "-o", "IdentitiesOnly=yes", "-l", "root"]
         for h, a in ADDR.items():
             ok = False
             for _ in range(100):
@@ -200,71 +207,96 @@ with tempfile.TemporaryDirectory(prefix="aar-test-ssh-") as d:
             except (OSError, ValueError, KeyError):
                 pass
 
-        # 1. Same bits as one host; builds current; logs back; nothing left.
+        # 0. Wrong keys are refused before anything starts, saying what and where.
         scen = scenario(d, "s", 10)
-        code, err = run([scen], d / "one")
-        check(code == 0, f"bits: the one-host run exits 0 ({code}: {err[-800:]})")
-        bins = {p.name: p.stat().st_mtime_ns for p in (BUILD / "bin").iterdir()}
-        t0 = time.monotonic()
-        code, err = run([scen, "--deployment", dep_file, "--all-hosts-ssh"], d / "ssh")
-        wall_ssh = time.monotonic() - t0
-        out = d / "ssh"
-        check(code == 0, f"bits: the ssh run exits 0 ({code}: {err[-1500:]})")
-        for f in FILES:
-            a, b = (d / "one" / f), (out / f)
-            check(a.is_file() and a.stat().st_size > 100 and same(a, b),
-                  f"bits: {f} identical on one host and over ssh")
-        s1, s3 = (json.loads((x / "summary.json").read_text()) if (x / "summary.json").exists() else {}
-                  for x in (d / "one", out))
-        check(s1.get("receivers") and s1.get("receivers") == s3.get("receivers") and s3.get("completed") is True,
-              "bits: summary.json receivers equal, the ssh run completed")
-        hj = json.loads((out / "hosts.json").read_text()) if (out / "hosts.json").exists() else {"hosts": {}}
-        for h in ADDR:
-            b = hj["hosts"].get(h, {}).get("build", {})
-            check(str(b.get("state")).startswith("current"), f"bits: host {h}'s build was current ({b})")
-        waits = [h for h in ADDR if hj["hosts"].get(h, {}).get("build", {}).get("waited_for_another_build")]
-        print(f"builds: the hosts share one checkout; waited for another host's build (its lock): {waits or 'none'}")
-        check(bins == {p.name: p.stat().st_mtime_ns for p in (BUILD / "bin").iterdir()},
-              "bits: build/bin untouched by the three remote builds")
-        for name, h in (("time-master", "h1"), ("tanker", "h2"), ("receiver-3", "h3")):
-            check((out / f"{name}.console").exists() and (out / "hosts" / h / f"{name}.console").exists(),
-                  f"bits: {name}'s console streamed back from {h}")
-        check("<address>10.224.0.1</address><port>11811</port>" in
-              (out / "hosts/h2/qos/discovery.xml").read_text() if (out / "hosts/h2/qos/discovery.xml").exists()
-              else False, "bits: h2's participants are clients of the discovery server on h1")
-        check("Server is running" in ((out / "discovery-server.console").read_text()
-                                      if (out / "discovery-server.console").exists() else ""),
-              "bits: the discovery server ran (on h1)")
-        for h in ADDR:
-            rf = hj["hosts"].get(h, {}).get("remote_folder")
-            check(rf and not Path(rf).exists(), f"bits: {h}'s part folder removed after the run ({rf})")
-        nothing_left("bits")
-        t0 = time.monotonic()
-        code, err = run([scen, "--deployment", dep_file, "--all-hosts-netns", "--netns-tag",
-                         f"n{os.getpid() % 10000}"], d / "netns")
-        wall_netns = time.monotonic() - t0
-        check(code == 0 and all(same(d / "netns" / f, out / f) for f in FILES),
-              f"bits: --all-hosts-netns gives the same files ({code}: {err[-600:]})")
-        # The figure (printed, not asserted): wall time over ssh against --all-hosts-netns,
-        # AAR_SSH_FIGURE_REPEATS pairs (default 1: the runs above), medians.
-        fig = {"ssh": [wall_ssh], "ssh_run": [hj.get("run_wall_s") or 0], "ssh_build": [hj.get("build_wall_s") or 0],
-               "netns": [wall_netns]}
-        for i in range(1, int(os.environ.get("AAR_SSH_FIGURE_REPEATS", "1"))):
+
+        def refused(label, change, expect):
+            bad = yaml.safe_load(dep_file.read_text())
+            change(bad["deployment"])
+            f = d / f"bad-{label}.yaml"
+            f.write_text(yaml.safe_dump(bad, sort_keys=False))
+            code, err = run([scen, "--deployment", f, "--all-hosts-ssh"], d / f"bad-{label}")
+            check(code == 2 and expect in err and "nothing was started" in err,
+                  f"refused: {label}: exit 2 with '{expect}' ({code}: {err[-600:]})")
+        for label, change, expect in [] if "refused" not in CASES else [
+            ("relative checkout", lambda x: x["hosts"][1].update(checkout="aarsim"),
+             "deployment.hosts[1] (h2).checkout: 'aarsim' is not an absolute path"),
+            ("identity", lambda x: x["hosts"][2].update(ssh_identity=str(d / "nokey")),
+             "deployment.hosts[2] (h3).ssh_identity"),
+            ("known hosts", lambda x: x.update(ssh_known_hosts=str(d / "nofile")), "deployment.ssh_known_hosts"),
+            ("port", lambda x: x["hosts"][0].update(ssh_port=70000), "ssh_port"),
+            ("no checkout there", lambda x: x["hosts"][1].update(checkout="/nonexistent/aarsim"),
+             "no aarsim checkout at /nonexistent/aarsim"),
+            ("wrong key", lambda x: x["hosts"][2].update(ssh_identity=str(d / "host_key")),
+             "host h3: the build there failed: ssh root@10.224.0.3 failed")]:
+            refused(label, change, expect)
+
+        # 1. Same bits as one host; builds current; logs back; nothing left.
+        if "bits" in CASES:
+            code, err = run([scen], d / "one")
+            check(code == 0, f"bits: the one-host run exits 0 ({code}: {err[-800:]})")
+            bins = {p.name: p.stat().st_mtime_ns for p in (BUILD / "bin").iterdir()}
             t0 = time.monotonic()
-            run([scen, "--deployment", dep_file, "--all-hosts-ssh"], d / f"ssh{i}")
-            fig["ssh"].append(time.monotonic() - t0)
-            h = json.loads((d / f"ssh{i}" / "hosts.json").read_text())
-            fig["ssh_run"].append(h.get("run_wall_s") or 0)
-            fig["ssh_build"].append(h.get("build_wall_s") or 0)
+            code, err = run([scen, "--deployment", dep_file, "--all-hosts-ssh"], d / "ssh")
+            wall_ssh = time.monotonic() - t0
+            out = d / "ssh"
+            check(code == 0, f"bits: the ssh run exits 0 ({code}: {err[-1500:]})")
+            for f in FILES:
+                a, b = (d / "one" / f), (out / f)
+                check(a.is_file() and a.stat().st_size > 100 and same(a, b),
+                      f"bits: {f} identical on one host and over ssh")
+            s1, s3 = (json.loads((x / "summary.json").read_text()) if (x / "summary.json").exists() else {}
+                      for x in (d / "one", out))
+            check(s1.get("receivers") and s1.get("receivers") == s3.get("receivers") and s3.get("completed") is True,
+                  "bits: summary.json receivers equal, the ssh run completed")
+            hj = json.loads((out / "hosts.json").read_text()) if (out / "hosts.json").exists() else {"hosts": {}}
+            for h in ADDR:
+                b = hj["hosts"].get(h, {}).get("build", {})
+                check(str(b.get("state")).startswith("current"), f"bits: host {h}'s build was current ({b})")
+            waits = [h for h in ADDR if hj["hosts"].get(h, {}).get("build", {}).get("waited_for_another_build")]
+            print("builds: the hosts share one checkout; waited for another host's build (its lock): "
+                  f"{waits or 'none'}")
+            check(bins == {p.name: p.stat().st_mtime_ns for p in (BUILD / "bin").iterdir()},
+                  "bits: build/bin untouched by the three remote builds")
+            for name, h in (("time-master", "h1"), ("tanker", "h2"), ("receiver-3", "h3")):
+                check((out / f"{name}.console").exists() and (out / "hosts" / h / f"{name}.console").exists(),
+                      f"bits: {name}'s console streamed back from {h}")
+            check("<address>10.224.0.1</address><port>11811</port>" in
+                  (out / "hosts/h2/qos/discovery.xml").read_text() if (out / "hosts/h2/qos/discovery.xml").exists()
+                  else False, "bits: h2's participants are clients of the discovery server on h1")
+            check("Server is running" in ((out / "discovery-server.console").read_text()
+                                          if (out / "discovery-server.console").exists() else ""),
+                  "bits: the discovery server ran (on h1)")
+            for h in ADDR:
+                rf = hj["hosts"].get(h, {}).get("remote_folder")
+                check(rf and not Path(rf).exists(), f"bits: {h}'s part folder removed after the run ({rf})")
+            nothing_left("bits")
             t0 = time.monotonic()
-            run([scen, "--deployment", dep_file, "--all-hosts-netns", "--netns-tag", f"n{os.getpid() % 10000}"],
-                d / f"netns{i}")
-            fig["netns"].append(time.monotonic() - t0)
-        med = {k: statistics.median(v) for k, v in fig.items()}
-        print(f"wall time, multi-3 10 s on 3 hosts, median of {len(fig['ssh'])}: over ssh {med['ssh']:.2f} s "
-              f"(build check {med['ssh_build']:.2f} s, the parts' run {med['ssh_run']:.2f} s), --all-hosts-netns "
-              f"{med['netns']:.2f} s; all: {json.dumps({k: [round(x, 2) for x in v] for k, v in fig.items()})}; "
-              f"load average {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
+            code, err = run([scen, "--deployment", dep_file, "--all-hosts-netns", "--netns-tag",
+                             f"n{os.getpid() % 10000}"], d / "netns")
+            wall_netns = time.monotonic() - t0
+            check(code == 0 and all(same(d / "netns" / f, out / f) for f in FILES),
+                  f"bits: --all-hosts-netns gives the same files ({code}: {err[-600:]})")
+            # The figure (printed, not asserted): wall time over ssh against --all-hosts-netns,
+            # AAR_SSH_FIGURE_REPEATS pairs (default 1: the runs above), medians.
+            fig = {"ssh": [wall_ssh], "ssh_run": [hj.get("run_wall_s") or 0],
+                   "ssh_build": [hj.get("build_wall_s") or 0], "netns": [wall_netns]}
+            for i in range(1, int(os.environ.get("AAR_SSH_FIGURE_REPEATS", "1"))):
+                t0 = time.monotonic()
+                run([scen, "--deployment", dep_file, "--all-hosts-ssh"], d / f"ssh{i}")
+                fig["ssh"].append(time.monotonic() - t0)
+                h = json.loads((d / f"ssh{i}" / "hosts.json").read_text())
+                fig["ssh_run"].append(h.get("run_wall_s") or 0)
+                fig["ssh_build"].append(h.get("build_wall_s") or 0)
+                t0 = time.monotonic()
+                run([scen, "--deployment", dep_file, "--all-hosts-netns", "--netns-tag", f"n{os.getpid() % 10000}"],
+                    d / f"netns{i}")
+                fig["netns"].append(time.monotonic() - t0)
+            med = {k: statistics.median(v) for k, v in fig.items()}
+            print(f"wall time, multi-3 10 s on 3 hosts, median of {len(fig['ssh'])}: over ssh {med['ssh']:.2f} s "
+                  f"(build check {med['ssh_build']:.2f} s, the parts' run {med['ssh_run']:.2f} s), --all-hosts-netns "
+                  f"{med['netns']:.2f} s; all: {json.dumps({k: [round(x, 2) for x in v] for k, v in fig.items()})}; "
+                  f"load average {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
 
         def mid_run(label, act, expect_code=None, expect=(), extra=()):
             out = d / label
@@ -300,7 +332,8 @@ with tempfile.TemporaryDirectory(prefix="aar-test-ssh-") as d:
             for pid in sh(f"ip netns pids {ns.ns['h3']}").stdout.split():
                 if int(pid) != sshd["h3"].pid and cmdline(pid).startswith("sshd"):
                     os.kill(int(pid), signal.SIGKILL)
-        mid_run("cut", kill_session, expect=("aar run: FAILED: host h3:",))
+        if "cut" in CASES:
+            mid_run("cut", kill_session, expect=("aar run: FAILED: host h3:",))
 
         # 3. The route between here and h2 dropped both ways.
         def drop_route(p):
@@ -311,17 +344,20 @@ with tempfile.TemporaryDirectory(prefix="aar-test-ssh-") as d:
                 sh(f"ip netns exec {ns.ns['h2']} ip route del blackhole {CONTROLLER}/32")
                 sh(f"ip route replace {ADDR['h2']}/32 dev {ns.controller_link}")
             return undo
-        mid_run("route", drop_route, expect=("aar run: FAILED: host h2:",))
+        if "route" in CASES:
+            mid_run("route", drop_route, expect=("aar run: FAILED: host h2:",))
 
         # 4. Ctrl-C.
-        mid_run("sigint", lambda p: p.send_signal(signal.SIGINT), expect_code=130, expect=("interrupted",))
+        if "sigint" in CASES:
+            mid_run("sigint", lambda p: p.send_signal(signal.SIGINT), expect_code=130, expect=("interrupted",))
 
         # 5. ABORT: receiver-2 on h3 killed.
         def kill_receiver(p):
             for pid in sh(f"ip netns pids {ns.ns['h3']}").stdout.split():
                 if "--name receiver-2 " in cmdline(pid) + " ":
                     os.kill(int(pid), signal.SIGKILL)
-        mid_run("abort", kill_receiver, expect=("receiver-2",))
+        if "abort" in CASES:
+            mid_run("abort", kill_receiver, expect=("aar run: FAILED: host h", "receiver-2 on host h3"))
     finally:
         for h, p in sshd.items():
             p.terminate()
