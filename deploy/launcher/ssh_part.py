@@ -149,6 +149,8 @@ class Part:
             return
         self.lost = why
         if self.done.is_set():  # the part had ended already: nothing to stop
+            if self.mode == "build":
+                shutil.rmtree(self.dir, ignore_errors=True)
             os._exit(0)
         self.kill_all(signal.SIGTERM)
         t = time.monotonic() + KILL_AFTER_TERM_S
