@@ -14,4 +14,9 @@ receivers:
     drogue: 1
     model: reduced
     maneuverability: high
-    guidance: {strategy: 2, attempts: 10, initial_value: false, store_save: false}
+    # Learning gain K_p 0.3 (within Eqs. 9 and 15): in light turbulence the terminal
+    # error is mostly the drogue's random motion, and the learned term's noise-driven
+    # wander grows with the gain (services/guidance/README.md, "Learning gains": F-16,
+    # light, 100 counted attempts per cell: S1/S2/S3 14/24/52 % at 0.3 against 6/13/36 %
+    # at 0.8).
+    guidance: {strategy: 2, attempts: 10, initial_value: false, store_save: false, kp: [0.3, 0.3, 0.3]}
