@@ -473,6 +473,13 @@ def main():
         print(f"{a.scenario}: valid; {len(info['roster'])} participants: "
               + ", ".join(e["name"] for e in info["roster"]))
         sys.exit(0)
+    if a.cmd == "campaign" and not (a.slurm or a.resume):
+        given = [o for o, v in (("--partition", a.partition), ("--time", a.time), ("--array-max", a.array_max),
+                                ("--sbatch-arg", a.sbatch_arg), ("--slurm-wait", a.slurm_wait)) if v]
+        if given:
+            print(f"aar campaign: {', '.join(given)} without --slurm: add --slurm to submit the campaign to Slurm",
+                  file=sys.stderr)
+            sys.exit(2)
     if a.cmd in ("campaign-status", "campaign-task") or (a.cmd == "campaign" and (a.slurm or a.resume)):
         import slurm
         if a.cmd == "campaign-status":

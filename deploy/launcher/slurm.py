@@ -180,8 +180,9 @@ def submit(build, campaign_file, out_dir, partition=None, time_limit=None, array
     script = out / "slurm" / "task.sh"
     script.write_text("#!/bin/sh\n# One array task of an aarsim campaign (deploy/launcher/slurm.py); argument: the"
                       " submission.\n"
-                      f"exec /usr/bin/python3 {plan['launcher']}/aarsim.py --build {plan['build']} campaign-task "
-                      f"{out} \"$1\"\n")
+                      "# AAR_TASK_T0: when the batch script started (the task's start-up is measured from it).\n"
+                      "AAR_TASK_T0=$(date +%s.%N); export AAR_TASK_T0\nexec /usr/bin/python3 "
+                      f"{plan['launcher']}/aarsim.py --build {plan['build']} campaign-task {out} \"$1\"\n")
     script.chmod(0o755)
     cmd = ["sbatch", "--parsable", f"--array=0-{len(chunks) - 1}", f"--job-name=aar-{plan['campaign']['name']}",
            f"--output={out}/slurm/logs/sub{j}-%A_%a.out", f"--chdir={out}", "--export=ALL",
@@ -273,7 +274,12 @@ def task_main(build, out, j, run_one):
     signal.signal(signal.SIGTERM, _on_term)
     grid = [tuple(g) for g in plan["grid"]]
     name = f"{os.environ.get('SLURM_ARRAY_JOB_ID', '?')}_{k}"
-    st = {"name": name, "host": socket.gethostname(), "pid": os.getpid(), "start": time.time(), "end": None,
+    try:
+        t_script = float(os.environ.get("AAR_TASK_T0", ""))
+    except ValueError:
+        t_script = None
+    st = {"name": name, "host": socket.gethostname(), "pid": os.getpid(), "script_start": t_script,
+          "start": time.time(), "end": None,
           "state": "running", "runs": runs, "done": [], "failed": [], "cpu_s": None}
     spath = _status_path(out, j, k)
     _write_json(spath, st)

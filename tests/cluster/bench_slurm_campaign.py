@@ -38,13 +38,17 @@ def task_figures(out, at_once):
     starts = sorted(x["start"] for x in st)
     ends = sorted(x["end"] for x in st)
     gaps = [starts[i] - ends[i - at_once] for i in range(at_once, len(starts))]
+    script = sorted(x["script_start"] for x in st if x.get("script_start"))
+    sched = [script[i] - ends[i - at_once] for i in range(at_once, len(script))] if len(script) == len(st) else []
+    startup = [x["start"] - x["script_start"] for x in st if x.get("script_start")]
     inside = [(x["end"] - x["start"]) - sum(walls[i] for i in x["runs"]) for x in st]
 
     def med(v):
         v = sorted(v)
         return v[len(v) // 2] if v else float("nan")
     sub = plan["submissions"][0]["submitted"]
-    return {"latency": starts[0] - sub, "gap": med(gaps), "inside": med(inside), "to_last_end": ends[-1] - sub}
+    return {"latency": starts[0] - sub, "gap": med(gaps), "inside": med(inside), "to_last_end": ends[-1] - sub,
+            "sched": med(sched), "startup": med(startup)}
 
 
 def main():
@@ -100,7 +104,9 @@ def main():
                          f"up to {row['at_once']} at once, {row['overhead_per_task']:.1f} CPU-s per task not "
                          f"flying a run; submit to the last task's end {row['to_last_end']:.1f} s, median gap "
                          f"from a task's end to the next task's start {row['gap']:.2f} s, median time per task "
-                         f"outside its runs {row['inside']:.2f} s" if "tasks" in row else
+                         f"outside its runs {row['inside']:.2f} s; of the gap: Slurm (a task's end to the next batch "
+                         f"script's start) {row['sched']:.2f} s, the task's python start-up {row['startup']:.2f} s"
+                         if "tasks" in row else
                          f"; {row['overhead_per_run']:.1f} CPU-s per run not flying a run"), flush=True)
     same = all(r["cells"] == rows[0]["cells"] for r in rows)
     print(f"cells of every campaign identical: {'yes' if same else 'NO'}")
