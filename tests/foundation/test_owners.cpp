@@ -133,7 +133,16 @@ TEST(Owners, AForeignStepDoneStopsTheRunNamingIt) {
   EXPECT_NE(line.find("ABORT: conflicting samples on aar/StepDone key 1 stamp "), std::string::npos) << r.master_log;
   EXPECT_NE(line.find("not a roster participant, participant name 'rogue'"), std::string::npos) << line;
   EXPECT_NE(line.find("which is not its owner 'counter-a' (#1"), std::string::npos) << line;
-  for (const auto& [n, c] : r.codes) EXPECT_EQ(c, 3) << n;
+  // The rogue answers the very first Tick, so the run may stop before a slow participant
+  // has joined: that one never sees the abort and ends by its own join timeout (exit 5;
+  // seen once in a clean 'deploy/aar test': counter-c). Every participant that joined
+  // stops with the abort (exit 3), and at least one did.
+  int aborted = 0;
+  for (const auto& [n, c] : r.codes) {
+    EXPECT_TRUE(c == 3 || c == 5) << n << " exited " << c;
+    aborted += c == 3;
+  }
+  EXPECT_GE(aborted, 1);
 }
 
 TEST(Owners, TheOwnersIdenticalRepeatsDoNotStopTheRunAndChangeNoBit) {
