@@ -11,6 +11,7 @@
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastdds/dds/log/Log.hpp>
 #include <fastdds/rtps/transport/test_UDPv4TransportDescriptor.h>
+#include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <spdlog/spdlog.h>
 
 #include <atomic>
@@ -181,6 +182,23 @@ class SpdlogConsumer : public eprosima::fastdds::dds::LogConsumer {
  private:
   std::shared_ptr<spdlog::logger> log_;
 };
+
+// Fast DDS's intraprocess delivery is off in every aarsim process: a writer and a reader
+// of one process then exchange samples through the transport like any other pair. With it
+// on, Fast DDS 2.9 takes a writer's lock and then its local reader's (delivery, heartbeat,
+// initial ACKNACK), while the DDS runtime takes the steps in a reader's listener, i.e. with
+// that reader's lock held, and writes (the writer's lock): a participant that reads a topic
+// it also writes (every aar-test-participant) deadlocked in about 1 run of 10 (writer lock
+// held by the event thread's initial ACKNACK, waiting for the reader lock held by the step).
+// Local only: nothing on the wire changes.
+void no_intraprocess_delivery_once() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    eprosima::fastrtps::LibrarySettingsAttributes ls = eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings();
+    ls.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
+    eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(ls);
+  });
+}
 
 void route_fastdds_log_once(const std::shared_ptr<spdlog::logger>& log) {
   static std::once_flag once;
@@ -508,6 +526,7 @@ Participant::Participant(int domain, const std::string& qos_profile, const std::
     props.emplace_back("aar.pid", std::to_string(getpid()), true);
     props.emplace_back("aar.host", host, true);
   }
+  no_intraprocess_delivery_once();
   listener_ = std::make_unique<Listener>(security.log, security.enabled);
   participant_ = f->create_participant(domain, pq, listener_.get(), dds::StatusMask::none());
   if (!participant_) {

@@ -8,12 +8,16 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <csignal>
+#include <exception>
 #include <fstream>
 #include <iostream>
+#include <mutex>
 #include <optional>
 #include <thread>
 
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/ReadCondition.hpp>
 #include <nlohmann/json.hpp>
 
@@ -23,6 +27,7 @@
 #include "aar/dds.h"
 #include "aar/lockstep.h"
 #include "aar/node.h"
+#include "aar/one_at_a_time.h"
 
 namespace aar {
 namespace {
@@ -59,6 +64,7 @@ class DdsRuntime {
         ports_(sc, self, run_dir, log_), ctx_(ports_) {}
 
   ~DdsRuntime() {
+    detach_listeners();
     // Detach and delete the read conditions before the readers go (Debian's Fast DDS
     // asserts on readers deleted with read conditions left).
     for (auto& [in, ws] : input_waits_) {
@@ -86,6 +92,22 @@ class DdsRuntime {
 
  private:
   int run_loop();
+  // How the protocol ended a run (progress() or watch() decide, conclude() acts).
+  enum class End { none, stop, failed, aborted, signal, join_timeout, lost_master, exception };
+  void drive();
+  void progress();
+  void watch();
+  void end(End e);
+  int conclude();
+  void attach_listeners();
+  void detach_listeners();
+  /// Every reader's data_available: drive() on the delivering thread. Kept alive by the
+  /// DDS participant (a callback may still run after set_listener(nullptr) returned).
+  struct Listener : dds::DataReaderListener {
+    std::atomic<DdsRuntime*> rt{nullptr};
+    std::atomic<int> inflight{0};
+    void on_data_available(dds::DataReader*) override;
+  };
   dds::ReadCondition* attach_reader(dds::DataReader* r, bool control = false);
   dds::WaitSet& wait_target();
   void connect_ports();
@@ -126,6 +148,23 @@ class DdsRuntime {
   std::optional<msg::Tick> newest_tick_;
   dds::DataWriter* join_writer_ = nullptr;
   dds::DataWriter* done_writer_ = nullptr;
+  // The protocol runs on one thread at a time (drive()); the members below, the core, the
+  // node and the ports are touched inside drive() only, or by the main thread once the run
+  // has ended (ended_).
+  OneAtATime one_;
+  std::atomic<bool> watch_due_{false};
+  End end_ = End::none;
+  std::exception_ptr error_;
+  std::thread::id main_thread_ = std::this_thread::get_id();
+  uint64_t delivered_steps_ = 0;  // steps taken on a delivering thread (not the main one)
+  int64_t stop_step_ = 0;
+  std::atomic<bool> ended_{false};
+  std::mutex end_m_;
+  std::condition_variable end_cv_;
+  std::weak_ptr<Listener> listener_;
+  double join_timeout_s_ = 0.0, silence_limit_s_ = 0.0;
+  Clock::time_point last_tick_{}, waiting_since_{}, last_exit_{};
+  bool seen_tick_ = false, warned_waiting_ = false;
   // Profile of steps 0 .. end - 1 [s]: in the step call (model + writes), DDS writes,
   // draining inputs, writing StepDone, waiting on the WaitSet (before INIT counted apart).
   double step_s_ = 0.0, write_s_ = 0.0, take_s_ = 0.0, report_s_ = 0.0, wait_s_ = 0.0, wait_start_s_ = 0.0;
@@ -341,183 +380,284 @@ int DdsRuntime::run_loop() {
     return wait_for_abort(exit_code::failed);
   }
 
-  const double join_timeout = sc_.get<double>("run.join_timeout_s") + 5.0;
-  const double silence_limit = debug_ ? 1e9 : 3.0;
-  auto last_tick = Clock::now();
-  bool seen_tick = false;
-  auto waiting_since = Clock::now();
-  bool warned_waiting = false;
+  join_timeout_s_ = sc_.get<double>("run.join_timeout_s") + 5.0;
+  silence_limit_s_ = debug_ ? 1e9 : 3.0;
+  last_tick_ = waiting_since_ = last_exit_ = Clock::now();
+
+  // Who takes the steps (deploy/launcher/BENCH.md "Steps on the delivering thread"): by
+  // default the Fast DDS thread that delivers a sample (a DataReaderListener on every
+  // reader of Ticks, Joins and inputs) runs the protocol, the step, its writes and its
+  // StepDone at once, one thread at a time (drive()); this thread only waits for the end
+  // of the run and watches the master's silence and the signals. AAR_STEP_ON_MAIN_THREAD=1
+  // (for measurements): this thread waits on the WaitSets and takes the steps itself.
+  static const bool on_main = std::getenv("AAR_STEP_ON_MAIN_THREAD") != nullptr;
+  if (!on_main) attach_listeners();
+
   dds::ConditionSeq active;
-
   while (true) {
-    if (g_stop_signal) {
-      log.error("interrupted by a signal");
-      try { node_.finish(ctx_, false); } catch (...) {}
-      return exit_code::aborted;
+    if (on_main) {
+      // While no step can be taken, wake only for Tick samples (inputs that arrive
+      // meanwhile stay in the readers' histories and are drained below); while a granted
+      // step waits for its inputs, wake for its first incomplete input too.
+      wait_target().wait(active, eprosima::fastrtps::Duration_t(0, 50'000'000));  // no other thread runs drive()
+    } else {
+      std::unique_lock<std::mutex> l(end_m_);
+      end_cv_.wait_for(l, std::chrono::milliseconds(50), [&] { return ended_.load() || g_stop_signal.load(); });
     }
-    // While no step can be taken, wake only for Tick samples (inputs that arrive
-    // meanwhile stay in the readers' histories and are drained below); while a granted
-    // step waits for its inputs, wake for those too. One wake-up per step instead of one
-    // per sample.
-    const auto t_wait = Clock::now();
-    wait_target().wait(active, eprosima::fastrtps::Duration_t(0, 50'000'000));
-    bool acted = false;  // a Tick acted on or a step taken after this wake-up
-    (core_->initialized() ? wait_s_ : wait_start_s_) += seconds(Clock::now() - t_wait);
-    ++wakeups_;
+    // Every 50 ms at least (and after every WaitSet return): the watch (signals, the
+    // master's silence) and whatever is in the readers (samples that came before the
+    // listeners were attached).
+    if (!ended_.load()) {
+      watch_due_.store(true);
+      drive();
+    }
+    // Once ended_ is set no thread touches the core, the node or the ports any more
+    // (drive() returns at once): this thread concludes the run.
+    if (ended_.load()) return conclude();
+  }
+}
 
-    // 1. Step grants (the latest Tick of this run counts).
-    // Joins first: who is who (the Ticks' and the inputs' writers are checked against it).
-    take_joins();
-    take_all<msg::Tick>(tick_reader_, [&](const msg::Tick& t, const dds::SampleInfo& info) {
-      if (t.header().run_id() != sc_.run_id()) {
-        auto a = core_->on_tick(t);  // counted as refused
-        if (core_->last_refusal_count() == 1) log.warn("{} (further ones are only counted)", a.message);
-        return;
-      }
-      unchecked_ticks_[writer_id(info)] = t;
-      newest_tick_ = t;
-      ++ticks_;
-    });
-    // Acted on once every roster participant is identified: every writer of a Tick of
-    // this run must be the time master (the newest Tick counts).
-    std::optional<msg::Tick> tick;
-    if (core_->identified() && newest_tick_) {
-      for (const auto& [w, t] : unchecked_ticks_) {
-        std::string c = core_->check_tick(t, w);
-        if (c.empty()) continue;
-        log.error("{}", c);
-        send(core_->error_report(std::max<int64_t>(core_->done_step(), 0), c));
-        return wait_for_abort(exit_code::failed);
-      }
-      unchecked_ticks_.clear();
-      tick = newest_tick_;
-      newest_tick_.reset();
-    }
-    if (tick) {
-      acted = true;
-      last_tick = Clock::now();
-      seen_tick = true;
-      const bool held = core_->initialized() && core_->done_step() > core_->limit();
-      const int64_t limit_before = core_->limit();
-      auto a = core_->on_tick(*tick);
-      if (held && core_->limit() > limit_before) {  // we were held at the window's end
-        waiting_since = Clock::now();
-        warned_waiting = false;
-        held_s_ += seconds(waiting_since - held_since_);
-        ++held_;
-      }
-      switch (a.kind) {
-        case lockstep::Participant::TickAction::abort:
-          log.error("run aborted by the time master: {}", a.message);
-          finish_quietly();
-          return exit_code::aborted;
-        case lockstep::Participant::TickAction::stop:
-          log.info("run complete at step {} (t = {:.3f} s)", tick->header().step(), tick->header().sim_time());
-          log_profile(core_->done_step());
-          try {
-            node_.finish(ctx_, true);
-          } catch (const std::exception& e) {
-            log.error("finish failed: {}", e.what());
-            return exit_code::failed;
-          }
-          mark_finished(tick->header().step());
-          return exit_code::ok;
-        case lockstep::Participant::TickAction::failed:
-          log.error("{}", a.message);
-          if (a.report) send(*a.report);
-          return wait_for_abort(exit_code::failed);
-        case lockstep::Participant::TickAction::answer:
-          send(*a.report);
-          break;
-        case lockstep::Participant::TickAction::ignored:
-          log.warn("{}", a.message);
-          break;
-        default:
-          break;
-      }
-    }
+void DdsRuntime::attach_listeners() {
+  auto listener = std::make_shared<Listener>();
+  listener->rt = this;
+  listener_ = listener;
+  dds_.keep_alive(listener);  // outlives the readers: a late callback finds rt == nullptr
+  for (auto& [reader, cond] : read_conditions_) reader->set_listener(listener.get(), dds::StatusMask::data_available());
+}
 
-    // 2. Inputs, 3. steps: take every granted step whose inputs stamped k are all here.
-    while (true) {
-      drain();
-      if (!core_->conflict().empty()) {
-        // Two writers for one key, or two different samples of its owner: the run's
-        // results would depend on which came first. Report it; the master stops the run.
-        log.error("{}", core_->conflict());
-        send(core_->error_report(std::max<int64_t>(core_->done_step(), 0), core_->conflict()));
-        return wait_for_abort(exit_code::failed);
-      }
-      if (!core_->granted()) break;
-      const auto k = core_->runnable();
-      if (!k) {
-        if (!warned_waiting && Clock::now() - waiting_since > std::chrono::seconds(1)) {
-          std::vector<std::string> missing;
-          core_->runnable(&missing);
-          std::string m;
-          for (auto& x : missing) m += (m.empty() ? "" : ", ") + x;
-          log.warn("step {}: still waiting for inputs stamped {}: {}", core_->done_step(), core_->done_step(), m);
-          warned_waiting = true;
-        }
+void DdsRuntime::detach_listeners() {
+  auto listener = listener_.lock();
+  if (!listener) return;
+  for (auto& [reader, cond] : read_conditions_) reader->set_listener(nullptr);
+  // A callback that read rt before it was cleared is counted in `inflight` (incremented
+  // before rt is read): wait for it (seq_cst: either it sees nullptr or it is counted).
+  listener->rt.store(nullptr);
+  while (listener->inflight.load() > 0) std::this_thread::sleep_for(std::chrono::microseconds(100));
+}
+
+void DdsRuntime::Listener::on_data_available(dds::DataReader*) {
+  inflight.fetch_add(1);
+  if (DdsRuntime* r = rt.load()) r->drive();
+  inflight.fetch_sub(1);
+}
+
+// One thread at a time runs the protocol (aar/one_at_a_time.h): the delivering thread of
+// Fast DDS, or the main thread's watch every 50 ms; no thread ever waits here.
+void DdsRuntime::drive() {
+  one_.run([this] {
+    if (end_ != End::none) return;  // the run is over: the main thread concludes it
+    try {
+      progress();
+      if (end_ == End::none && watch_due_.exchange(false)) watch();
+    } catch (...) {
+      // Out of a listener an exception would go into Fast DDS: the main thread rethrows
+      // it (run_node reports it, exit 1, as when the main thread took the steps).
+      error_ = std::current_exception();
+      end(End::exception);
+    }
+  });
+}
+
+// Ends the run (the protocol decided it): records how, and wakes the main thread.
+void DdsRuntime::end(End e) {
+  end_ = e;
+  ended_.store(true);
+  std::lock_guard<std::mutex> l(end_m_);
+  end_cv_.notify_all();
+}
+
+// The protocol's part of a wake-up (inside drive()): Joins, Ticks, inputs, and every
+// granted step whose inputs are all here, with its writes and StepDone.
+void DdsRuntime::progress() {
+  auto& log = *log_;
+  const auto t_enter = Clock::now();
+  if (core_->initialized()) wait_s_ += seconds(t_enter - last_exit_);
+  else wait_start_s_ += seconds(t_enter - last_exit_);
+  ++wakeups_;
+  bool acted = false;  // a Tick acted on or a step taken in this round
+  struct Exit {
+    DdsRuntime& rt;
+    ~Exit() { rt.last_exit_ = Clock::now(); }
+  } exit_guard{*this};
+
+  // 1. Step grants (the latest Tick of this run counts).
+  // Joins first: who is who (the Ticks' and the inputs' writers are checked against it).
+  take_joins();
+  take_all<msg::Tick>(tick_reader_, [&](const msg::Tick& t, const dds::SampleInfo& info) {
+    if (t.header().run_id() != sc_.run_id()) {
+      auto a = core_->on_tick(t);  // counted as refused
+      if (core_->last_refusal_count() == 1) log.warn("{} (further ones are only counted)", a.message);
+      return;
+    }
+    unchecked_ticks_[writer_id(info)] = t;
+    newest_tick_ = t;
+    ++ticks_;
+  });
+  // Acted on once every roster participant is identified: every writer of a Tick of
+  // this run must be the time master (the newest Tick counts).
+  std::optional<msg::Tick> tick;
+  if (core_->identified() && newest_tick_) {
+    for (const auto& [w, t] : unchecked_ticks_) {
+      std::string c = core_->check_tick(t, w);
+      if (c.empty()) continue;
+      log.error("{}", c);
+      send(core_->error_report(std::max<int64_t>(core_->done_step(), 0), c));
+      return end(End::failed);
+    }
+    unchecked_ticks_.clear();
+    tick = newest_tick_;
+    newest_tick_.reset();
+  }
+  if (tick) {
+    acted = true;
+    last_tick_ = Clock::now();
+    seen_tick_ = true;
+    const bool held = core_->initialized() && core_->done_step() > core_->limit();
+    const int64_t limit_before = core_->limit();
+    auto a = core_->on_tick(*tick);
+    if (held && core_->limit() > limit_before) {  // we were held at the window's end
+      waiting_since_ = Clock::now();
+      warned_waiting_ = false;
+      held_s_ += seconds(waiting_since_ - held_since_);
+      ++held_;
+    }
+    switch (a.kind) {
+      case lockstep::Participant::TickAction::abort:
+        log.error("run aborted by the time master: {}", a.message);
+        return end(End::aborted);
+      case lockstep::Participant::TickAction::stop:
+        log.info("run complete at step {} (t = {:.3f} s)", tick->header().step(), tick->header().sim_time());
+        stop_step_ = tick->header().step();
+        return end(End::stop);
+      case lockstep::Participant::TickAction::failed:
+        log.error("{}", a.message);
+        if (a.report) send(*a.report);
+        return end(End::failed);
+      case lockstep::Participant::TickAction::answer:
+        send(*a.report);
         break;
-      }
-      if (*k == 0) {  // the profile covers steps 0 .. end - 1
-        t_first_step_ = Clock::now();
-        write_s_ = take_s_ = wait_s_ = report_s_ = 0.0;
-        writes_ = wakeups_ = takes_ = idle_wakeups_ = ticks_ = reports_ = held_ = 0;
-        held_s_ = 0.0;
-        proc_first_step_ = ProcCounters::now();
-      }
-      const auto t0 = Clock::now();
-      std::string err = core_->call_step(*k);
-      const double wall = seconds(Clock::now() - t0);
-      if (!err.empty()) {
-        log.error("{}", err);
-        send(core_->error_report(*k + 1, err));
-        return wait_for_abort(exit_code::failed);
-      }
-      step_s_ += wall;
-      acted = true;
-      if (auto r = core_->stepped(*k, wall)) send(*r);
-      waiting_since = Clock::now();
-      if (core_->done_step() > core_->limit()) held_since_ = waiting_since;  // at the window's end
-      warned_waiting = false;
+      case lockstep::Participant::TickAction::ignored:
+        log.warn("{}", a.message);
+        break;
+      default:
+        break;
     }
+  }
 
-    if (!acted) ++idle_wakeups_;
-
-    // 4. Is the master still there?
-    const double silent = seconds(Clock::now() - last_tick);
-    if (!seen_tick && silent > join_timeout) {
-      log.error("no time master granted INIT within {:.0f} s on domain {}: is aar-time-master running with "
-                "the same scenario and domain?",
-                join_timeout, sc_.domain());
-      return exit_code::join_timeout;
+  // 2. Inputs, 3. steps: take every granted step whose inputs stamped k are all here.
+  while (true) {
+    drain();
+    if (!core_->conflict().empty()) {
+      // Two writers for one key, or two different samples of its owner: the run's
+      // results would depend on which came first. Report it; the master stops the run.
+      log.error("{}", core_->conflict());
+      send(core_->error_report(std::max<int64_t>(core_->done_step(), 0), core_->conflict()));
+      return end(End::failed);
     }
-    if (seen_tick && silent > silence_limit && core_->initialized() &&
-        core_->done_step() >= static_cast<int64_t>(sc_.end_step())) {
-      // Every step of the run is done and reported, but no STOP came (seen once in 60
-      // runs of 27 processes under load: the master had published STOP and waited for
-      // this participant to leave). The master decides the run's state in run.jsonl; this
-      // participant's results are complete either way: write them.
-      log.warn("every step done ({} of {}), but no STOP from the time master for {:.1f} s: finishing as complete "
-               "(the run's state is the master's result record)",
-               core_->done_step(), sc_.end_step(), silent);
+    if (!core_->granted()) break;
+    const auto k = core_->runnable();
+    if (!k) {
+      if (!warned_waiting_ && Clock::now() - waiting_since_ > std::chrono::seconds(1)) {
+        std::vector<std::string> missing;
+        core_->runnable(&missing);
+        std::string m;
+        for (auto& x : missing) m += (m.empty() ? "" : ", ") + x;
+        log.warn("step {}: still waiting for inputs stamped {}: {}", core_->done_step(), core_->done_step(), m);
+        warned_waiting_ = true;
+      }
+      break;
+    }
+    if (*k == 0) {  // the profile covers steps 0 .. end - 1
+      t_first_step_ = Clock::now();
+      write_s_ = take_s_ = wait_s_ = report_s_ = 0.0;
+      writes_ = wakeups_ = takes_ = idle_wakeups_ = ticks_ = reports_ = held_ = delivered_steps_ = 0;
+      held_s_ = 0.0;
+      proc_first_step_ = ProcCounters::now();
+    }
+    const auto t0 = Clock::now();
+    std::string err = core_->call_step(*k);
+    const double wall = seconds(Clock::now() - t0);
+    if (!err.empty()) {
+      log.error("{}", err);
+      send(core_->error_report(*k + 1, err));
+      return end(End::failed);
+    }
+    step_s_ += wall;
+    acted = true;
+    if (std::this_thread::get_id() != main_thread_) ++delivered_steps_;
+    if (auto r = core_->stepped(*k, wall)) send(*r);
+    waiting_since_ = Clock::now();
+    if (core_->done_step() > core_->limit()) held_since_ = waiting_since_;  // at the window's end
+    warned_waiting_ = false;
+  }
+
+  if (!acted) ++idle_wakeups_;
+}
+
+// The main thread's watch (inside drive(), every 50 ms): a signal, the master's silence.
+void DdsRuntime::watch() {
+  auto& log = *log_;
+  if (g_stop_signal) {
+    log.error("interrupted by a signal");
+    return end(End::signal);
+  }
+  const double silent = seconds(Clock::now() - last_tick_);
+  if (!seen_tick_ && silent > join_timeout_s_) {
+    log.error("no time master granted INIT within {:.0f} s on domain {}: is aar-time-master running with "
+              "the same scenario and domain?",
+              join_timeout_s_, sc_.domain());
+    return end(End::join_timeout);
+  }
+  if (seen_tick_ && silent > silence_limit_s_ && core_->initialized() &&
+      core_->done_step() >= static_cast<int64_t>(sc_.end_step())) {
+    // Every step of the run is done and reported, but no STOP came (seen once in 60
+    // runs of 27 processes under load: the master had published STOP and waited for
+    // this participant to leave). The master decides the run's state in run.jsonl; this
+    // participant's results are complete either way: write them.
+    log.warn("every step done ({} of {}), but no STOP from the time master for {:.1f} s: finishing as complete "
+             "(the run's state is the master's result record)",
+             core_->done_step(), sc_.end_step(), silent);
+    stop_step_ = core_->done_step();
+    return end(End::stop);
+  }
+  if (seen_tick_ && silent > silence_limit_s_) {
+    log.error("the time master has been silent for {:.1f} s (no step grant): it died or hung; stopping", silent);
+    return end(End::lost_master);
+  }
+}
+
+// How the run ends, on the main thread once no other thread runs the protocol (ended_).
+int DdsRuntime::conclude() {
+  switch (end_) {
+    case End::exception:
+      std::rethrow_exception(error_);
+    case End::stop:
       log_profile(core_->done_step());
       try {
         node_.finish(ctx_, true);
       } catch (const std::exception& e) {
-        log.error("finish failed: {}", e.what());
+        log_->error("finish failed: {}", e.what());
         return exit_code::failed;
       }
-      mark_finished(core_->done_step());
+      mark_finished(stop_step_);
       return exit_code::ok;
-    }
-    if (seen_tick && silent > silence_limit) {
-      log.error("the time master has been silent for {:.1f} s (no step grant): it died or hung; stopping", silent);
-      try { node_.finish(ctx_, false); } catch (...) {}
+    case End::failed:
+      return wait_for_abort(exit_code::failed);
+    case End::aborted:
+      finish_quietly();
+      return exit_code::aborted;
+    case End::signal:
+      finish_quietly();
+      return exit_code::aborted;
+    case End::join_timeout:
+      return exit_code::join_timeout;
+    case End::lost_master:
+      finish_quietly();
       return exit_code::lost_master;
-    }
+    case End::none:
+      break;
   }
+  return exit_code::internal;
 }
 
 // <run_dir>/<name>.finished, written once the node's results are complete (after
@@ -599,11 +739,12 @@ void DdsRuntime::log_profile(int64_t steps) {
   log_->info("profile per step over {} steps: model {:.1f} us, DDS writes {:.1f} us ({:.2f} samples), DDS takes "
              "{:.1f} us ({:.2f} samples), StepDone {:.1f} us ({:.2f} sent), waiting {:.1f} us ({:.2f} wake-ups, {:.2f} "
              "of them idle; {:.2f} Ticks taken; held at the window's end {:.3f} times, {:.1f} us), other {:.1f} us; wall "
-             "{:.1f} us; process: CPU {:.1f} us, context switches {:.2f} voluntary (every thread) + {:.2f} involuntary",
+             "{:.1f} us; process: CPU {:.1f} us, context switches {:.2f} voluntary (every thread) + {:.2f} involuntary; "
+             "steps taken on the delivering thread {:.3f}",
              steps, model / n * 1e6, write_s_ / n * 1e6, writes_ / n, take_s_ / n * 1e6, takes_ / n, report_s_ / n * 1e6,
              reports_ / n, wait_s_ / n * 1e6, wakeups_ / n, idle_wakeups_ / n, ticks_ / n, held_ / n, held_s_ / n * 1e6,
              other / n * 1e6,
-             total / n * 1e6, cpu * 1e6, vol, invol);
+             total / n * 1e6, cpu * 1e6, vol, invol, delivered_steps_ / n);
   if (run_dir_.empty()) return;
   std::ofstream f(run_dir_ / (self_.name + "_profile.json"));
   f << "{\"steps\": " << steps << ", \"model_us\": " << model / n * 1e6 << ", \"write_us\": " << write_s_ / n * 1e6
@@ -614,7 +755,7 @@ void DdsRuntime::log_profile(int64_t steps) {
     << ", \"held_per_step\": " << held_ / n << ", \"held_us\": " << held_s_ / n * 1e6
     << ", \"cpu_us\": " << cpu * 1e6 << ", \"ctx_voluntary_per_step\": " << vol
     << ", \"ctx_involuntary_per_step\": " << invol << ", \"other_us\": " << other / n * 1e6
-    << ", \"wall_us\": " << total / n * 1e6 << "}\n";
+    << ", \"wall_us\": " << total / n * 1e6 << ", \"delivered_steps\": " << delivered_steps_ / n << "}\n";
 }
 
 }  // namespace

@@ -517,7 +517,7 @@ PROFILE_COLUMNS = [("model_us", "model us"), ("write_us", "writes us"), ("sample
                    ("idle_wakeups_per_step", "idle wake"), ("ticks_per_step", "Ticks"),
                    ("stepdones_per_step", "StepDones"), ("held_us", "held us"), ("ctx_voluntary_per_step", "ctx vol"),
                    ("ctx_involuntary_per_step", "ctx invol"), ("cpu_us", "CPU us"), ("other_us", "other us"),
-                   ("wall_us", "wall us")]
+                   ("wall_us", "wall us"), ("delivered_steps", "on delivery")]
 
 
 def print_profiles(label, runs):
@@ -534,7 +534,8 @@ def print_profiles(label, runs):
     print(f"\nper-step profile, {label} (median over repeats; us per step; written / received: samples per "
           f"step; wake-ups: WaitSet returns per step; Ticks: taken (the master: published), StepDones: sent (the "
           f"master: taken); ctx vol / invol: the process's context switches per step, every thread; CPU: the "
-          f"process's CPU per step)")
+          f"process's CPU per step; on delivery: share of the steps taken on the Fast DDS thread that delivered "
+          f"an input, not the main thread)")
     print(f"{'participant':>12} | " + " | ".join(f"{h:>11}" for _, h in PROFILE_COLUMNS))
     tot = {k: [] for k, _ in PROFILE_COLUMNS}
     for n in names:

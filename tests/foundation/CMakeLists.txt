@@ -9,7 +9,7 @@ add_dependencies(aar_foundation_tests aar_time_master aar_test_participant aar_s
 gtest_discover_tests(aar_foundation_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS foundation RUN_SERIAL TRUE)
 
 # The lockstep core (aar/lockstep.h) without DDS and without processes: milliseconds.
-add_executable(aar_lockstep_core_tests test_lockstep_core.cpp)
+add_executable(aar_lockstep_core_tests test_lockstep_core.cpp test_one_at_a_time.cpp)
 target_link_libraries(aar_lockstep_core_tests PRIVATE aar_common GTest::gtest_main)
 gtest_discover_tests(aar_lockstep_core_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60 LABELS "foundation;core")
 

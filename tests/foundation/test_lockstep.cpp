@@ -79,6 +79,48 @@ TEST(Lockstep, JacobiCountersExactAfter1000Steps) {
   EXPECT_NE(out.find("summary: 1000 steps, simulated 10.000 s"), std::string::npos) << out;
 }
 
+// The steps run on the Fast DDS thread that delivers a participant's last input (the
+// default), or on its main thread (AAR_STEP_ON_MAIN_THREAD=1, the WaitSet loop), or both
+// in one federation: the values are the law's at every stamp, in strict lockstep and in a
+// window, and each participant says where its steps ran (its profile's delivered_steps:
+// the share of steps taken on a thread other than the main one).
+TEST(Lockstep, StepsOnTheDeliveringThreadOrTheMainThreadGiveTheLawsValues) {
+  TempDir dir("delivering");
+  auto parts = three();
+  for (int window : {1, 8}) {
+    const std::string tag = "w" + std::to_string(window);
+    auto scen = dir.write(tag + ".yaml", scenario_text("delivering", 114, 5.0, parts,
+                                                       ", window_steps: " + std::to_string(window)));
+    const std::string run = dir.str() + "/" + tag;
+    std::filesystem::create_directories(run);
+    std::vector<aar::test::Process> ps;
+    ps.push_back(aar::test::spawn({bin("aar-time-master"), "--scenario", scen, "--run-dir", run}, run + "/time-master.out"));
+    for (const auto& p : parts) {
+      std::vector<std::string> env;
+      if (p.name == "b") env.push_back("AAR_STEP_ON_MAIN_THREAD=1");
+      ps.push_back(aar::test::spawn({bin("aar-test-participant"), "--scenario", scen, "--name", p.name, "--run-dir", run},
+                                    run + "/" + p.name + ".out", {}, env));
+    }
+    for (auto& p : ps) ASSERT_EQ(p.wait(120), 0) << tag << ": " << p.output();
+    auto expect = predict(parts, 500);
+    for (const auto& p : parts) {
+      auto trace = read_trace(std::filesystem::path(run) / (p.name + ".trace"));
+      ASSERT_EQ(trace.size(), 501u) << tag << " " << p.name;
+      for (int k = 0; k <= 500; ++k)
+        ASSERT_EQ(trace.at({k, p.index}), expect[k][p.index]) << tag << " " << p.name << " at stamp " << k;
+      const auto prof = read_file(std::filesystem::path(run) / (p.name + "_profile.json"));
+      std::smatch m;
+      ASSERT_TRUE(std::regex_search(prof, m, std::regex("\"delivered_steps\": ([0-9.e+-]+)"))) << prof;
+      const double delivered = std::stod(m[1]);
+      if (p.name == "b") {
+        EXPECT_EQ(delivered, 0.0) << tag << ": b takes its steps on its main thread: " << prof;
+      } else {
+        EXPECT_GT(delivered, 0.0) << tag << ": " << p.name << " took no step on a delivering thread: " << prof;
+      }
+    }
+  }
+}
+
 TEST(Lockstep, SameScenarioTwiceGivesIdenticalStreams) {
   TempDir dir("twice");
   auto parts = three();

@@ -163,6 +163,9 @@ class Participant {
   /// built with assertions on and aborts when a reader that still has a ReadCondition is
   /// deleted (the `read_conditions_.empty()` assertion of its DataReaderImpl).
   void remove_reader(dds::DataReader* r);
+  /// Keeps `p` until this participant and its entities are deleted: listeners, which
+  /// Fast DDS may still call after set_listener(nullptr) returned.
+  void keep_alive(std::shared_ptr<void> p) { kept_.push_back(std::move(p)); }
 
  private:
   dds::Topic* topic_impl(const std::string& name, const std::function<dds::TopicDataType*()>& make);
@@ -179,6 +182,7 @@ class Participant {
   std::map<std::string, dds::Topic*> topics_;
   std::map<std::string, dds::ContentFilteredTopic*> filtered_;
   std::vector<dds::TypeSupport> types_;
+  std::vector<std::shared_ptr<void>> kept_;  // destroyed after the participant (members go after the destructor's body)
 };
 
 /// Write a sample; throws DdsError if Fast DDS refuses it.
