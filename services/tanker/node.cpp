@@ -87,6 +87,10 @@ void TankerNode::configure(NodeContext& ctx) {
     p.drogue_cd = sc.get<double>(k + "drogue_cd");
     p.drogue_drag_factor = sc.get<double>(k + "drogue_drag_factor");
     p.hose_normal_drag_factor = sc.get<double>(k + "hose_normal_drag_factor");
+    p.drogue_wind_force = sc.get<std::string>(k + "drogue_wind_force") == "relative_wind"
+                              ? DrogueWindForce::RelativeWind
+                              : DrogueWindForce::Identified;
+    p.drogue_side_force_slope = sc.get<double>(k + "drogue_side_force_slope");
     Drogue d;
     d.id = id;
     d.mount_T = scenario_vec3(sc, k + "mount_m");

@@ -1,13 +1,15 @@
 // The drogue's motion in MIL-F-8785C turbulence, free of any receiver: the 20-link model
 // flown through the atmosphere model's frozen Dryden field (Table 1 condition, 3000 m,
 // light = 1e-2 and moderate = 1e-3) against an independent linear estimate: the drogue's
-// lateral and vertical modes as second-order systems whose gust input enters through the
-// drag that is also their only damping,
-//   m y'' + c y' + k y = c v_g   =>   Y(s) / V_g(s) = G w_n^2 / (s^2 + 2 zeta w_n s + w_n^2),
-// with G the static displacement per m/s of steady cross wind (from the model's
-// equilibrium), w_n and zeta from a free release (from the model's dynamics), and the
-// gust spectrum the Dryden form of MIL-F-8785C in time, Phi(w) = Phi(Omega) / V. The
-// variance of y is then the integral of G^2 |H(jw)|^2 Phi_v(w) over w (one-sided spectra).
+// lateral and vertical modes as second-order systems driven by the gusts (the vertical
+// one by the vertical and the along-track gust),
+//   Y(s) / V_g(s) = G w_n^2 / (s^2 + 2 zeta w_n s + w_n^2),
+// with G the static displacement per m/s of steady wind (from the model's equilibrium),
+// w_n and zeta from a free release (from the model's dynamics), and the gust spectra the
+// Dryden forms of MIL-F-8785C in time, Phi(w) = Phi(Omega) / V. The variance of y is then
+// the integral of G^2 |H(jw)|^2 Phi_v(w) over w (one-sided spectra); z adds
+// G_u^2 |H|^2 Phi_u (u and w independent). Flown twice: the field on the drogue and every
+// link, and on the drogue alone.
 // Why it matters: it is the size of the drogue's own random motion at the terminal time,
 // which bounds what a fixed aim (Strategy 1) can reach (README, Table 2 with the F-16).
 #include <gtest/gtest.h>
@@ -41,13 +43,20 @@ FlightCondition table1() {
   return c;
 }
 
+// Where the field acts: on the drogue and every link, or on the drogue alone.
+enum class Paths { All, DrogueOnly };
+
 // Static drogue displacement per m/s of steady wind along `axis` (tanker axes).
-double static_gain(int axis) {
+double static_gain(int axis, Paths paths = Paths::All, int wind_axis = -1) {
   HoseModel m(HoseParams{}, table1(), Vector3d::Zero());
   HoseInputs still, windy;
   Vector3d w = Vector3d::Zero();
-  w[axis] = 0.5;
-  windy.wind_T = {w};
+  w[wind_axis < 0 ? axis : wind_axis] = 0.5;
+  if (paths == Paths::All) {
+    windy.wind_T = {w};
+  } else {
+    windy.drogue_wind_T = w;
+  }
   const double d = m.positions(m.equilibrium(windy)).back()[axis] - m.positions(m.equilibrium(still)).back()[axis];
   return d / 0.5;
 }
@@ -86,16 +95,20 @@ Mode release(int axis) {
 
 // Linear estimate of the RMS displacement: integral over w of G^2 |H|^2 Phi(w), Dryden
 // transverse spectrum (v and w have the same form), one-sided.
-double linear_rms(double sigma, double gain, const Mode& md) {
+// `axial_gain` adds the along-track gust u through the same mode, with the Dryden
+// longitudinal spectrum Phi_u(Omega) = sigma^2 (2 L / pi) / (1 + (L Omega)^2): the drogue's
+// vertical position responds to an axial force too (its drag pulls the hose straighter).
+double linear_rms(double sigma, double gain, const Mode& md, double axial_gain = 0.0) {
   double var = 0.0;
   const double dw = 1e-4;
   for (double w = dw / 2; w < 60.0; w += dw) {
     const double om = w / kV;  // spatial frequency [rad/m]
     const double x = kL * om;
     const double phi = sigma * sigma * kL / M_PI * (1 + 3 * x * x) / ((1 + x * x) * (1 + x * x)) / kV;
+    const double phi_u = sigma * sigma * 2 * kL / M_PI / (1 + x * x) / kV;
     const double re = md.wn * md.wn - w * w, im = 2 * md.zeta * md.wn * w;
     const double h2 = std::pow(md.wn, 4) / (re * re + im * im);
-    var += gain * gain * h2 * phi * dw;
+    var += (gain * gain * phi + axial_gain * axial_gain * phi_u) * h2 * dw;
   }
   return std::sqrt(var);
 }
@@ -107,7 +120,7 @@ struct Flown {
 
 // The model flown through the frozen field for `seconds` after a 30 s settle, tanker at
 // 120 m/s north, winds at the drogue and every node as the atmosphere service gives them.
-Flown fly(TurbulenceLevel level, uint64_t seed, double seconds) {
+Flown fly(TurbulenceLevel level, uint64_t seed, double seconds, Paths paths = Paths::All) {
   AtmosphereConfig ac;
   ac.level = level;
   ac.seed = seed;
@@ -133,6 +146,7 @@ Flown fly(TurbulenceLevel level, uint64_t seed, double seconds) {
     HoseInputs in;
     for (size_t i = 1; i < p.size(); ++i) in.wind_T.push_back(atmo.at(t1, tk.p_ned + p[i], tk, false).wind_ned);
     in.drogue_wind_T = in.wind_T.back();
+    if (paths == Paths::DrogueOnly) in.wind_T.clear();
     m.advance(t1, in);
     if (k >= settle) {
       const Vector3d e = m.positions(m.state()).back() - eq;
@@ -159,10 +173,14 @@ Flown fly(TurbulenceLevel level, uint64_t seed, double seconds) {
 
 TEST(HoseTurbulence, DrogueRmsInLightAndModerateTurbulenceMatchesTheLinearEstimate) {
   const double gy = static_gain(1), gz = static_gain(2);
+  const double dgy = static_gain(1, Paths::DrogueOnly), dgz = static_gain(2, Paths::DrogueOnly);
+  // z per m/s of steady axial wind (the drogue's drag grows, the hose hangs straighter)
+  const double gzu = static_gain(2, Paths::All, 0), dgzu = static_gain(2, Paths::DrogueOnly, 0);
   const Mode my = release(1), mz = release(2);
-  std::printf("static gain per m/s of steady wind: y %.4f m, z %.4f m (15 m / 120 m/s = %.4f); "
-              "lateral mode %.2f s, zeta %.3f; vertical mode %.2f s, zeta %.3f\n",
-              gy, gz, 15.0 / kV, 2 * M_PI / my.wn, my.zeta, 2 * M_PI / mz.wn, mz.zeta);
+  std::printf("static gain per m/s of steady wind: y %.4f m, z %.4f m, z from axial wind %.4f m (drogue alone: "
+              "y %.4f m, z %.4f m, z from axial %.4f m; 15 m / 120 m/s = %.4f); lateral mode %.2f s, zeta %.3f; "
+              "vertical mode %.2f s, zeta %.3f\n",
+              gy, gz, gzu, dgy, dgz, dgzu, 15.0 / kV, 2 * M_PI / my.wn, my.zeta, 2 * M_PI / mz.wn, mz.zeta);
   ASSERT_GT(my.wn, 0.0);
   ASSERT_GT(mz.wn, 0.0);
   struct Case {
@@ -171,35 +189,107 @@ TEST(HoseTurbulence, DrogueRmsInLightAndModerateTurbulenceMatchesTheLinearEstima
   };
   for (const Case c : {Case{"light", TurbulenceLevel::P1e2}, Case{"moderate", TurbulenceLevel::P1e3}}) {
     const double sigma = aar::atmosphere::poe_sigma(c.level, kH);
-    const double ey = linear_rms(sigma, gy, my), ez = linear_rms(sigma, gz, mz);
-    double ry = 0, rz = 0, mr = 0, in = 0;
+    struct Run {
+      const char* what;
+      Paths paths;
+      double gy, gz, gzu;
+      double ry = 0, rz = 0, mr = 0, in = 0, ey = 0, ez = 0;
+    };
+    Run runs[2] = {{"field on the drogue and every link", Paths::All, gy, gz, gzu},
+                   {"field on the drogue alone", Paths::DrogueOnly, dgy, dgz, dgzu}};
     const int seeds = 2;
     const double seconds = 300.0;
-    for (int s = 1; s <= seeds; ++s) {
-      const Flown f = fly(c.level, s, seconds);
-      std::printf("  %s seed %d: rms y %.3f m, z %.3f m, max radial %.3f m, within 0.2 m of the mean %.0f %% "
-                  "of the time\n",
-                  c.name, s, f.rms_y, f.rms_z, f.max_r, 100 * f.within_rc);
-      ry += f.rms_y * f.rms_y / seeds;
-      rz += f.rms_z * f.rms_z / seeds;
-      mr = std::max(mr, f.max_r);
-      in += f.within_rc / seeds;
+    for (Run& r : runs) {
+      r.ey = linear_rms(sigma, r.gy, my);
+      r.ez = linear_rms(sigma, r.gz, mz, r.gzu);
+      for (int s = 1; s <= seeds; ++s) {
+        const Flown f = fly(c.level, s, seconds, r.paths);
+        std::printf("  %s, %s, seed %d: rms y %.3f m, z %.3f m, max radial %.3f m, within 0.2 m of the mean "
+                    "%.0f %% of the time\n",
+                    c.name, r.what, s, f.rms_y, f.rms_z, f.max_r, 100 * f.within_rc);
+        r.ry += f.rms_y * f.rms_y / seeds;
+        r.rz += f.rms_z * f.rms_z / seeds;
+        r.mr = std::max(r.mr, f.max_r);
+        r.in += f.within_rc / seeds;
+      }
+      r.ry = std::sqrt(r.ry);
+      r.rz = std::sqrt(r.rz);
+      // A fixed aim at the mean (Strategy 1 once learned, a perfect receiver) meets the
+      // drogue within R_C with the probability that a 2-D Gaussian of these RMS values falls
+      // inside 0.2 m: 1 - exp(-R_C^2 / (2 s_y s_z)) for s_y ~ s_z.
+      const double bound = 1.0 - std::exp(-0.04 / (2.0 * r.ey * r.ez));
+      std::printf("%s (sigma %.2f m/s, L %.1f m), %s: flown rms y %.3f m, z %.3f m over %d seeds x %.0f s "
+                  "(max radial %.3f m, within R_C of the mean %.0f %% of the time); linear estimate y %.3f m, "
+                  "z %.3f m (Gaussian within R_C: %.0f %%)\n",
+                  c.name, sigma, kL, r.what, r.ry, r.rz, seeds, seconds, r.mr, 100 * r.in, r.ey, r.ez,
+                  100 * bound);
     }
-    ry = std::sqrt(ry);
-    rz = std::sqrt(rz);
-    // A fixed aim at the mean (Strategy 1 once learned, a perfect receiver) meets the
-    // drogue within R_C with the probability that a 2-D Gaussian of these RMS values falls
-    // inside 0.2 m: 1 - exp(-R_C^2 / (2 s_y s_z)) for s_y ~ s_z.
-    const double bound = 1.0 - std::exp(-0.04 / (2.0 * ey * ez));
-    std::printf("%s (sigma %.2f m/s, L %.1f m): flown rms y %.3f m, z %.3f m over %d seeds x %.0f s (max radial "
-                "%.3f m, within R_C of the mean %.0f %% of the time); linear estimate y %.3f m, z %.3f m "
-                "(Gaussian within R_C: %.0f %%)\n",
-                c.name, sigma, kL, ry, rz, seeds, seconds, mr, 100 * in, ey, ez, 100 * bound);
-    // Measured 18 Dec: flown / estimate 1.04 (y) and 1.15 (z) for both levels. A 300 s
-    // record at these long correlation times (L / V = 4.4 s, quasi-static content down to
-    // ~0.05 Hz) scatters by ~5-10 % per seed, and the link model's distributed drag and
-    // the field's variation along the hose make it no single mode.
-    EXPECT_NEAR(ry / ey, 1.0, 0.25) << c.name;
-    EXPECT_NEAR(rz / ez, 1.0, 0.25) << c.name;
+    // Measured 18 Dec (identified wind force on the drogue), flown / estimate: whole field
+    // 1.04-1.05 (y), 0.95 (z); the drogue alone 1.03 (y), 0.93-0.94 (z). The vertical
+    // estimate needs the along-track gust: the drogue's z responds to an axial force (its
+    // drag pulls the hose straighter, 0.071 m per m/s of steady axial wind against 0.068 m
+    // per m/s of vertical wind); with the vertical gust alone z came out 1.3-1.4x the
+    // estimate. A 300 s record at these long correlation times (L / V = 4.4 s,
+    // quasi-static content down to ~0.05 Hz) scatters by ~5-10 % per seed.
+    EXPECT_NEAR(runs[1].ry / runs[1].ey, 1.0, 0.25) << c.name;
+    EXPECT_NEAR(runs[1].rz / runs[1].ez, 1.0, 0.25) << c.name;
+    EXPECT_NEAR(runs[0].ry / runs[0].ey, 1.0, 0.25) << c.name;
+    EXPECT_NEAR(runs[0].rz / runs[0].ez, 1.0, 0.25) << c.name;
+    // The links' gusts add to the drogue's own motion (same field, same sign statically).
+    EXPECT_GT(runs[0].rz, 0.9 * runs[1].rz) << c.name;
   }
+}
+
+// The identified law: a steady wind on the drogue acts as the force
+// [rho S C V u_w, q S C_beta v_w / V, q S C_beta w_w / V] and nothing else, so the drogue
+// settles where that force, applied in still air, puts it.
+TEST(HoseTurbulence, IdentifiedWindOnTheDrogueIsTheLinearForce) {
+  const HoseParams p;
+  ASSERT_EQ(p.drogue_wind_force, aar::tanker::DrogueWindForce::Identified);
+  const FlightCondition c = table1();
+  const double S = M_PI * p.drogue_radius_m * p.drogue_radius_m, q = 0.5 * c.density_kgpm3 * kV * kV;
+  const double C = p.drogue_cd * p.drogue_drag_factor;
+  const Vector3d w(0.8, 1.2, -1.0);
+  HoseInputs windy, pushed;
+  windy.drogue_wind_T = w;
+  pushed.drogue_force_T = Vector3d(c.density_kgpm3 * S * C * kV * w.x(), q * S * p.drogue_side_force_slope * w.y() / kV,
+                                   q * S * p.drogue_side_force_slope * w.z() / kV);
+  HoseModel m(p, c, Vector3d::Zero());
+  const Vector3d a = m.positions(m.equilibrium(windy)).back(), b = m.positions(m.equilibrium(pushed)).back();
+  const Vector3d still = m.positions(m.equilibrium(HoseInputs{})).back();
+  std::printf("steady wind [0.8, 1.2, -1.0] m/s on the drogue: offset [%.4f, %.4f, %.4f] m; the linear force "
+              "[%.1f, %.1f, %.1f] N in still air: [%.4f, %.4f, %.4f] m\n",
+              (a - still).x(), (a - still).y(), (a - still).z(), pushed.drogue_force_T.x(), pushed.drogue_force_T.y(),
+              pushed.drogue_force_T.z(), (b - still).x(), (b - still).y(), (b - still).z());
+  EXPECT_GT((a - still).norm(), 0.05);
+  EXPECT_LT((a - b).norm(), 1e-6);
+  // The relative-wind law rotates the whole drag: its cross-flow derivative is C, not C_beta.
+  HoseParams r = p;
+  r.drogue_wind_force = aar::tanker::DrogueWindForce::RelativeWind;
+  HoseModel mr(r, c, Vector3d::Zero());
+  HoseInputs side;
+  side.drogue_wind_T = Vector3d(0, 0.5, 0);
+  const double dy_id = (m.positions(m.equilibrium(side)).back() - still).y();
+  const double dy_rw = (mr.positions(mr.equilibrium(side)).back() - still).y();
+  std::printf("0.5 m/s steady side wind on the drogue: identified %.4f m, relative wind %.4f m (C_beta / C = %.3f)\n",
+              dy_id, dy_rw, p.drogue_side_force_slope / C);
+  EXPECT_NEAR(dy_id / dy_rw, p.drogue_side_force_slope / C, 0.03);
+}
+
+// In still air the two laws are the same model: the same release, bit for bit.
+TEST(HoseTurbulence, TheWindLawsAgreeInStillAirBitForBit) {
+  HoseParams a, b;
+  b.drogue_wind_force = aar::tanker::DrogueWindForce::RelativeWind;
+  HoseModel ma(a, table1(), Vector3d::Zero(), 1e-6, 1e-8), mb(b, table1(), Vector3d::Zero(), 1e-6, 1e-8);
+  HoseInputs push;
+  push.drogue_force_T = Vector3d(20, 60, -40);
+  ma.set_state(ma.equilibrium(push), 0.0);
+  mb.set_state(mb.equilibrium(push), 0.0);
+  for (int k = 0; k < 500; ++k) {
+    ma.advance((k + 1) * 0.01, HoseInputs{});
+    mb.advance((k + 1) * 0.01, HoseInputs{});
+  }
+  const Eigen::VectorXd xa = ma.state(), xb = mb.state();
+  ASSERT_EQ(xa.size(), xb.size());
+  for (Eigen::Index i = 0; i < xa.size(); ++i) EXPECT_EQ(xa[i], xb[i]) << i;
 }

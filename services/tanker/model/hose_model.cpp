@@ -45,6 +45,7 @@ void HoseParams::validate() const {
   if (!(hose_diameter_m > 0)) bad("hose_diameter_m must be > 0");
   if (!(drogue_mass_kg > 0)) bad("drogue_mass_kg must be > 0");
   if (!(drogue_radius_m > 0)) bad("drogue_radius_m must be > 0");
+  if (!(drogue_side_force_slope >= 0)) bad("drogue_side_force_slope must be >= 0");
   if (!(drogue_cd >= 0) || !(drogue_drag_factor >= 0) || !(hose_normal_drag_factor >= 0)) {
     bad("drag coefficients and factors must be >= 0");
   }
@@ -126,6 +127,9 @@ HoseModel::HoseModel(const HoseParams& params, const FlightCondition& cond,
     kf_ = rho * M_PI * r * l_;
     kn_ = rho * r * l_ * p_.hose_normal_drag_factor;
     kd_ = 0.5 * rho * M_PI * p_.drogue_radius_m * p_.drogue_radius_m * p_.drogue_cd * p_.drogue_drag_factor;
+    // The identified wind force: rho S C V along x, q S C_beta / V = 1/2 rho S C_beta V across.
+    kw_axial_ = 2.0 * kd_ * c_.speed_mps;
+    kw_side_ = 0.5 * rho * M_PI * p_.drogue_radius_m * p_.drogue_radius_m * p_.drogue_side_force_slope * c_.speed_mps;
   }
   Work& w = *w_;
   w.model = this;
@@ -179,8 +183,15 @@ void HoseModel::loads(const std::vector<Vector3d>& p, const std::vector<Vector3d
       if (i > 1) q[i - 1] += hf;
     }
     const Vector3d wd = in.drogue_wind_T ? *in.drogue_wind_T : (nw == 0 ? Vector3d::Zero() : (nw == 1 ? wt[0] : wt[n_ - 1]));
-    const Vector3d vr = vt + v[n_] - wd;
-    q[n_] -= (kd_ * vr.norm()) * vr;
+    if (p_.drogue_wind_force == DrogueWindForce::Identified) {
+      // drag from the drogue's motion through the air at rest, plus the linear wind force
+      const Vector3d vr = vt + v[n_];
+      q[n_] -= (kd_ * vr.norm()) * vr;
+      q[n_] += Vector3d(kw_axial_ * wd.x(), kw_side_ * wd.y(), kw_side_ * wd.z());
+    } else {
+      const Vector3d vr = vt + v[n_] - wd;
+      q[n_] -= (kd_ * vr.norm()) * vr;
+    }
   }
   q[n_] += in.drogue_force_T;
   Vector3d fb = Vector3d::Zero();

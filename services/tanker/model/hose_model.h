@@ -64,6 +64,22 @@ constexpr double kCalibratedHoseNormalDragFactor = 0.25;
 /// the 20-link model and k_n above (bisection: test HoseEquilibrium.CalibrationBisection).
 constexpr double kCalibratedDrogueDragFactor = 0.8245;
 
+/// The drogue's cross-flow force derivative of the paper's group's simulation: the lateral
+/// and vertical wind force q S C_beta (v_w, w_w) / V on S = pi R^2 (README "Wind on the drogue").
+constexpr double kIdentifiedDrogueSideForceSlope = 0.3979;
+
+/// How the wind acts on the drogue (README "Wind on the drogue").
+enum class DrogueWindForce {
+  /// The paper's group's law: the drogue's drag from its motion through the air mass at rest,
+  /// plus the wind as the linear force [rho S C V u_w, q S C_beta v_w / V, q S C_beta w_w / V]
+  /// (C = drogue_cd * drogue_drag_factor, V the flight speed).
+  Identified,
+  /// The drag -1/2 rho |v_r| v_r S C along the air velocity relative to the drogue, wind
+  /// included (the gust rotates the whole drag vector: cross-flow derivative C instead of
+  /// C_beta).
+  RelativeWind,
+};
+
 struct HoseParams {
   int links = 20;                        // N
   double hose_length_m = 15.0;           // l_h (Table 1)
@@ -74,6 +90,8 @@ struct HoseParams {
   double drogue_cd = 0.81;               // C_d (Table 1)
   double drogue_drag_factor = kCalibratedDrogueDragFactor;  // k_d (calibration)
   double hose_normal_drag_factor = kCalibratedHoseNormalDragFactor;  // k_n (calibration)
+  DrogueWindForce drogue_wind_force = DrogueWindForce::Identified;   // how wind acts on the drogue
+  double drogue_side_force_slope = kIdentifiedDrogueSideForceSlope;  // C_beta [1/rad] (Identified)
   bool gravity = true;                   // switch gravity off (energy test)
   bool aerodynamics = true;              // switch all drag off (energy test)
   void validate() const;                 // throws std::invalid_argument
@@ -209,7 +227,7 @@ class HoseModel {
   std::vector<double> inv_m_, mg_;  // 1 / m_i, m_i g (0 without gravity)
   double inv_l_ = 0.0;          // 1 / l
   double re_per_speed_ = 0.0;   // Re per m/s of speed: D_h / nu
-  double kf_ = 0.0, kn_ = 0.0, kd_ = 0.0;  // skin friction, normal and drogue drag factors
+  double kf_ = 0.0, kn_ = 0.0, kd_ = 0.0, kw_axial_ = 0.0, kw_side_ = 0.0;  // skin friction, normal and drogue drag factors
   double rtol_, atol_;
   double rate_atol_;            // absolute tolerance of the rates (default atol_)
   Integrator method_;
