@@ -50,10 +50,10 @@ std::vector<Param> tanker_section() {
       {"tanker.drogues[].hose_normal_drag_factor", T::Float, "0.25", 0, 10, "",
        "calibration k_n on the hose's normal (cross-flow) drag law; 0.25 brings the drogue's offsets "
        "under a steady force to within 10 % of Table 3's 20-link values (1: the law at face value)"},
-      {"tanker.drogues[].drogue_wind_force", T::String, "identified", 0, 0, "",
-       "how wind acts on the drogue: identified (the paper's group's law: drag from the drogue's motion "
-       "through the air at rest plus the linear wind force [rho S C V u_w, q S C_beta (v_w, w_w) / V]) or "
-       "relative_wind (the drag along the air velocity relative to the drogue, wind included); "
+      {"tanker.drogues[].drogue_wind_force", T::String, "relative_wind", 0, 0, "",
+       "how wind acts on the drogue: relative_wind (the drag along the air velocity relative to the drogue, "
+       "wind included; default) or identified (the paper's group's law: drag from the drogue's motion "
+       "through the air at rest plus the linear wind force [rho S C V u_w, q S C_beta (v_w, w_w) / V]); "
        "services/tanker/README.md, Wind on the drogue",
        {"identified", "relative_wind"}},
       {"tanker.drogues[].drogue_side_force_slope", T::Float, "0.3979", 0, 10, "1/rad",

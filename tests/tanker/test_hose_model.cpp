@@ -139,6 +139,14 @@ TEST(HoseEquilibrium, SteadyCrossWindPushesDrogueDownwind) {
   // Still air in a frame moving with the wind: the hose trails along the relative wind,
   // i.e. rotated by atan(2/120) about z: about 15 m * 2/120 = 0.25 m to the east.
   EXPECT_NEAR(d.y(), 14.2 * 2.0 / 120.0, 0.03);
+  // The identified law (an option) forces the drogue with C_beta, not C: it is not
+  // Galilean invariant, and the same wind moves it less (services/tanker/README.md).
+  HoseParams idp;
+  idp.drogue_wind_force = aar::tanker::DrogueWindForce::Identified;
+  HoseModel mi(idp, table1(), Vector3d::Zero());
+  const Vector3d di = mi.positions(mi.equilibrium(in)).back() - drogue_at(mi, Vector3d::Zero());
+  std::printf("2 m/s steady cross wind: drogue %.3f m downwind (relative wind), %.3f m (identified)\n", d.y(), di.y());
+  EXPECT_LT(di.y(), d.y() - 0.05);
 }
 
 TEST(HoseDynamics, DisplacedDrogueReturnsWithLightlyDampedOscillation) {

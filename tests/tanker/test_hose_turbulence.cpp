@@ -43,12 +43,20 @@ FlightCondition table1() {
   return c;
 }
 
+// The drogue's wind law the turbulence test flies (both, one after the other).
+aar::tanker::DrogueWindForce g_law = aar::tanker::DrogueWindForce::RelativeWind;
+HoseParams law_params() {
+  HoseParams p;
+  p.drogue_wind_force = g_law;
+  return p;
+}
+
 // Where the field acts: on the drogue and every link, or on the drogue alone.
 enum class Paths { All, DrogueOnly };
 
 // Static drogue displacement per m/s of steady wind along `axis` (tanker axes).
 double static_gain(int axis, Paths paths = Paths::All, int wind_axis = -1) {
-  HoseModel m(HoseParams{}, table1(), Vector3d::Zero());
+  HoseModel m(law_params(), table1(), Vector3d::Zero());
   HoseInputs still, windy;
   Vector3d w = Vector3d::Zero();
   w[wind_axis < 0 ? axis : wind_axis] = 0.5;
@@ -68,7 +76,7 @@ struct Mode {
 // Free release from the equilibrium under a 60 N force along `axis`: period from the zero
 // crossings, damping from the logarithmic decrement of the first two peaks.
 Mode release(int axis) {
-  HoseModel m(HoseParams{}, table1(), Vector3d::Zero(), 1e-6, 1e-8);
+  HoseModel m(law_params(), table1(), Vector3d::Zero(), 1e-6, 1e-8);
   HoseInputs push;
   push.drogue_force_T[axis] = 60.0;
   const double eq = m.positions(m.equilibrium(HoseInputs{})).back()[axis];
@@ -130,7 +138,7 @@ Flown fly(TurbulenceLevel level, uint64_t seed, double seconds, Paths paths = Pa
   ac.turbulence_altitude_m = kH;
   ac.tanker_speed_mps = kV;
   AtmosphereModel atmo(ac);
-  HoseModel m(HoseParams{}, table1(), Vector3d::Zero(), 1e-6, 1e-8);
+  HoseModel m(law_params(), table1(), Vector3d::Zero(), 1e-6, 1e-8);
   m.set_state(m.equilibrium(HoseInputs{}), 0.0);
   const Vector3d eq = m.positions(m.state()).back();
   const double dt = 0.01;
@@ -172,6 +180,10 @@ Flown fly(TurbulenceLevel level, uint64_t seed, double seconds, Paths paths = Pa
 }  // namespace
 
 TEST(HoseTurbulence, DrogueRmsInLightAndModerateTurbulenceMatchesTheLinearEstimate) {
+ for (const auto law : {aar::tanker::DrogueWindForce::RelativeWind, aar::tanker::DrogueWindForce::Identified}) {
+  g_law = law;
+  const char* law_name = law == aar::tanker::DrogueWindForce::Identified ? "identified" : "relative_wind";
+  std::printf("drogue wind law %s\n", law_name);
   const double gy = static_gain(1), gz = static_gain(2);
   const double dgy = static_gain(1, Paths::DrogueOnly), dgz = static_gain(2, Paths::DrogueOnly);
   // z per m/s of steady axial wind (the drogue's drag grows, the hose hangs straighter)
@@ -224,28 +236,30 @@ TEST(HoseTurbulence, DrogueRmsInLightAndModerateTurbulenceMatchesTheLinearEstima
                   c.name, sigma, kL, r.what, r.ry, r.rz, seeds, seconds, r.mr, 100 * r.in, r.ey, r.ez,
                   100 * bound);
     }
-    // Measured 18 Dec (identified wind force on the drogue), flown / estimate: whole field
-    // 1.04-1.05 (y), 0.95 (z); the drogue alone 1.03 (y), 0.93-0.94 (z). The vertical
-    // estimate needs the along-track gust: the drogue's z responds to an axial force (its
-    // drag pulls the hose straighter, 0.071 m per m/s of steady axial wind against 0.068 m
-    // per m/s of vertical wind); with the vertical gust alone z came out 1.3-1.4x the
-    // estimate. A 300 s record at these long correlation times (L / V = 4.4 s,
-    // quasi-static content down to ~0.05 Hz) scatters by ~5-10 % per seed.
-    EXPECT_NEAR(runs[1].ry / runs[1].ey, 1.0, 0.25) << c.name;
-    EXPECT_NEAR(runs[1].rz / runs[1].ez, 1.0, 0.25) << c.name;
-    EXPECT_NEAR(runs[0].ry / runs[0].ey, 1.0, 0.25) << c.name;
-    EXPECT_NEAR(runs[0].rz / runs[0].ez, 1.0, 0.25) << c.name;
+    // Measured 18 Dec, flown / estimate, light and moderate: relative wind (the default),
+    // whole field 1.04 (y), 0.96-0.97 (z), the drogue alone 1.03-1.04 (y), 0.95-0.96 (z);
+    // identified law, whole field 1.04-1.05 (y), 0.95 (z), the drogue alone 1.03 (y),
+    // 0.93-0.94 (z). The vertical estimate needs the along-track gust: the drogue's z
+    // responds to an axial force (its drag pulls the hose straighter, 0.071 m per m/s of
+    // steady axial wind); with the vertical gust alone z came out 1.15x (relative wind) and
+    // 1.3-1.4x (identified) the estimate. A 300 s record at these long correlation times
+    // (L / V = 4.4 s, quasi-static content down to ~0.05 Hz) scatters by ~5-10 % per seed.
+    EXPECT_NEAR(runs[1].ry / runs[1].ey, 1.0, 0.25) << c.name << " " << law_name;
+    EXPECT_NEAR(runs[1].rz / runs[1].ez, 1.0, 0.25) << c.name << " " << law_name;
+    EXPECT_NEAR(runs[0].ry / runs[0].ey, 1.0, 0.25) << c.name << " " << law_name;
+    EXPECT_NEAR(runs[0].rz / runs[0].ez, 1.0, 0.25) << c.name << " " << law_name;
     // The links' gusts add to the drogue's own motion (same field, same sign statically).
-    EXPECT_GT(runs[0].rz, 0.9 * runs[1].rz) << c.name;
+    EXPECT_GT(runs[0].rz, 0.9 * runs[1].rz) << c.name << " " << law_name;
   }
+ }
 }
 
 // The identified law: a steady wind on the drogue acts as the force
 // [rho S C V u_w, q S C_beta v_w / V, q S C_beta w_w / V] and nothing else, so the drogue
 // settles where that force, applied in still air, puts it.
 TEST(HoseTurbulence, IdentifiedWindOnTheDrogueIsTheLinearForce) {
-  const HoseParams p;
-  ASSERT_EQ(p.drogue_wind_force, aar::tanker::DrogueWindForce::Identified);
+  HoseParams p;
+  p.drogue_wind_force = aar::tanker::DrogueWindForce::Identified;
   const FlightCondition c = table1();
   const double S = M_PI * p.drogue_radius_m * p.drogue_radius_m, q = 0.5 * c.density_kgpm3 * kV * kV;
   const double C = p.drogue_cd * p.drogue_drag_factor;
@@ -266,6 +280,7 @@ TEST(HoseTurbulence, IdentifiedWindOnTheDrogueIsTheLinearForce) {
   // The relative-wind law rotates the whole drag: its cross-flow derivative is C, not C_beta.
   HoseParams r = p;
   r.drogue_wind_force = aar::tanker::DrogueWindForce::RelativeWind;
+  EXPECT_EQ(HoseParams{}.drogue_wind_force, aar::tanker::DrogueWindForce::RelativeWind);  // the default
   HoseModel mr(r, c, Vector3d::Zero());
   HoseInputs side;
   side.drogue_wind_T = Vector3d(0, 0.5, 0);
@@ -279,6 +294,7 @@ TEST(HoseTurbulence, IdentifiedWindOnTheDrogueIsTheLinearForce) {
 // In still air the two laws are the same model: the same release, bit for bit.
 TEST(HoseTurbulence, TheWindLawsAgreeInStillAirBitForBit) {
   HoseParams a, b;
+  a.drogue_wind_force = aar::tanker::DrogueWindForce::Identified;
   b.drogue_wind_force = aar::tanker::DrogueWindForce::RelativeWind;
   HoseModel ma(a, table1(), Vector3d::Zero(), 1e-6, 1e-8), mb(b, table1(), Vector3d::Zero(), 1e-6, 1e-8);
   HoseInputs push;

@@ -74,9 +74,9 @@ enum class DrogueWindForce {
   /// plus the wind as the linear force [rho S C V u_w, q S C_beta v_w / V, q S C_beta w_w / V]
   /// (C = drogue_cd * drogue_drag_factor, V the flight speed).
   Identified,
-  /// The drag -1/2 rho |v_r| v_r S C along the air velocity relative to the drogue, wind
-  /// included (the gust rotates the whole drag vector: cross-flow derivative C instead of
-  /// C_beta).
+  /// The default: the drag -1/2 rho |v_r| v_r S C along the air velocity relative to the
+  /// drogue, wind included (the gust rotates the whole drag vector: cross-flow derivative C;
+  /// Galilean invariant: a steady uniform wind is still air in the air's frame).
   RelativeWind,
 };
 
@@ -90,7 +90,7 @@ struct HoseParams {
   double drogue_cd = 0.81;               // C_d (Table 1)
   double drogue_drag_factor = kCalibratedDrogueDragFactor;  // k_d (calibration)
   double hose_normal_drag_factor = kCalibratedHoseNormalDragFactor;  // k_n (calibration)
-  DrogueWindForce drogue_wind_force = DrogueWindForce::Identified;   // how wind acts on the drogue
+  DrogueWindForce drogue_wind_force = DrogueWindForce::RelativeWind;  // how wind acts on the drogue
   double drogue_side_force_slope = kIdentifiedDrogueSideForceSlope;  // C_beta [1/rad] (Identified)
   bool gravity = true;                   // switch gravity off (energy test)
   bool aerodynamics = true;              // switch all drag off (energy test)
