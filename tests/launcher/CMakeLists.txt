@@ -2,6 +2,9 @@
 # Debian's python3 with python3-yaml.
 add_test(NAME launcher_departure_counting
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_departure_counting.py)
+# `deploy/aar SUB --help` without a build (an empty AAR_BUILD_DIR stays empty).
+add_test(NAME Launcher.HelpWithoutBuild
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_help_without_build.py)
 # A forced departure through the launcher (`deploy/aar run --in-process`): needs the
 # in-process composition and aar-scenario.
 if(TARGET aar_federation AND TARGET aar_scenario)
