@@ -54,6 +54,12 @@ std::vector<Param> receivers_section() {
       {"receivers[].autopilot.max_command_accel_mps2", T::Float, "1", 0.1, 20, "m/s^2",
        "limit of the command filter's acceleration per axis (services/receiver/README.md, "
        "Approach in turbulence)"},
+      {"receivers[].autopilot.acceleration_feedforward", T::Bool, "true", 0, 0, "",
+       "feed the tracked target's acceleration (ReferenceCommand) forward into the inner loop "
+       "(services/receiver/README.md)"},
+      {"receivers[].autopilot.reference_accel_feedforward", T::Bool, "true", 0, 0, "",
+       "feed the reference's own acceleration (differenced velocity, 5 rad/s lag) through the "
+       "command filter (services/receiver/README.md)"},
       {"receivers[].autopilot.rtol", T::Float, "1e-8", 1e-12, 1e-3, "", "CVODE relative tolerance"},
       {"receivers[].reduced", T::Section, "", 0, 0, "", "reduced model (paper Eq. 4), model: reduced"},
       {"receivers[].reduced.bandwidth_rad_s", T::Float, "0", 0, 100, "rad/s",

@@ -71,6 +71,8 @@ void ReceiverNode::configure(NodeContext& ctx) {
         c.autopilot.reference_bandwidth = bw;
       }
       c.autopilot.max_command_accel = sc.get<double>(r + "autopilot.max_command_accel_mps2");
+      c.autopilot.acceleration_feedforward = sc.get<bool>(r + "autopilot.acceleration_feedforward");
+      c.autopilot.reference_accel_feedforward = sc.get<bool>(r + "autopilot.reference_accel_feedforward");
       c.rtol = sc.get<double>(r + "autopilot.rtol");
       model_ = std::make_unique<F16Receiver>(c);
     } else {

@@ -59,14 +59,24 @@ static int sine(int argc, char** argv) {
   c.start_probe_ned = {0, 0, -3000};
   F16Receiver r(c);
   const double w = 2 * M_PI / per, dt = 0.01;
+  const bool trace = std::getenv("AAR_TRACE") != nullptr;  // a line per 0.1 s
+  const double ramp = std::getenv("AAR_RAMP") ? std::atof(std::getenv("AAR_RAMP")) : 0.0;
   double amp_y = 0, amp_z = 0, ey = 0, ez = 0, max_phi = 0;
   for (int k = 0; k * dt < te; ++k) {
     const double t = k * dt;
     ReceiverInputs in;
     in.density = c.air.density;
     in.speed_of_sound = c.air.speed_of_sound;
-    in.target_ned = c.start_probe_ned + Eigen::Vector3d(120 * t, ay * std::sin(w * t), az * std::sin(w * t + 1));
-    in.target_vel_ned = {120, ay * w * std::cos(w * t), az * w * std::cos(w * t + 1)};
+    // AAR_RAMP=T: the amplitude grows as a smoothstep over the first T s (no velocity step at t = 0)
+    double e = 1, de = 0;
+    if (ramp > 0 && t < ramp) {
+      const double u = t / ramp;
+      e = u * u * (3 - 2 * u);
+      de = 6 * u * (1 - u) / ramp;
+    }
+    in.target_ned = c.start_probe_ned + Eigen::Vector3d(120 * t, e * ay * std::sin(w * t), e * az * std::sin(w * t + 1));
+    in.target_vel_ned = {120, ay * (e * w * std::cos(w * t) + de * std::sin(w * t)),
+                         az * (e * w * std::cos(w * t + 1) + de * std::sin(w * t + 1))};
     try {
       r.step(in, dt);
     } catch (const std::exception& e) {
@@ -75,6 +85,12 @@ static int sine(int argc, char** argv) {
     }
     const double tt = t + dt;
     const auto o = r.outputs();
+    if (trace && k % 10 == 0) {
+      const Eigen::Vector3d d = o.probe_ned - c.start_probe_ned - Eigen::Vector3d(120 * tt, 0, 0);
+      std::printf("%.2f y %.3f ref %.3f z %.3f phi %.1f theta %.2f psi %.2f beta %.2f p %.1f r %.1f el %.1f ail %.1f rud %.1f thr %.2f V %.2f\n", tt, d.y(),
+                  ay * std::sin(w * tt), d.z(), o.euler.x() * kDeg, o.euler.y() * kDeg, o.euler.z() * kDeg, o.beta * kDeg,
+                  o.pqr.x() * kDeg, o.pqr.z() * kDeg, o.surfaces.x() * kDeg, o.surfaces.y() * kDeg, o.surfaces.z() * kDeg, o.throttle, o.airspeed);
+    }
     if (tt > te / 2) {
       const Eigen::Vector3d d = o.probe_ned - c.start_probe_ned;
       amp_y = std::max(amp_y, std::abs(d.y()));

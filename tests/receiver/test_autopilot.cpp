@@ -215,6 +215,49 @@ TEST(Autopilot, HighClassFollowsDrogueOscillation) {
   EXPECT_LT(max_err_z, 0.4 * a);
 }
 
+// A target beyond the command limit: a 1 m, 4 s lateral sine asks for 2.5 m/s^2, the
+// command filter gives 1 m/s^2 (max_command_accel), so the probe flies a smaller, bounded
+// oscillation and the aircraft stays in a moderate bank for the whole minute. The sine
+// starts smoothly (amplitude a smoothstep over 10 s): the command filter starts with the
+// reference's velocity, and a lateral reference velocity of 1.57 m/s at t = 0, which the
+// aircraft does not have, is a step that departs it in about 2 s (measured; README
+// "Limits on what is commanded"). Before this test the README said such a sine diverges in
+// still air; that was this start, not the sine.
+TEST(Autopilot, LateralSineBeyondTheCommandLimitIsFlownBounded) {
+  const F16ReceiverConfig c = paper_condition(Maneuverability::High);
+  F16Receiver r(c);
+  ReceiverInputs in = still_air(c);
+  const Eigen::Vector3d p0 = c.start_probe_ned;
+  const double w = 2.0 * M_PI / 4.0, a = 1.0, ramp = 10.0;
+  double amp_y = 0, amp_z = 0, max_phi = 0;
+  for (int k = 0; k < 6000; ++k) {
+    const double t = k * 0.01;
+    double e = 1.0, de = 0.0;
+    if (t < ramp) {
+      const double u = t / ramp;
+      e = u * u * (3.0 - 2.0 * u);
+      de = 6.0 * u * (1.0 - u) / ramp;
+    }
+    in.target_ned = p0 + Eigen::Vector3d(120.0 * t, e * a * std::sin(w * t), 0.0);
+    in.target_vel_ned = {120.0, a * (e * w * std::cos(w * t) + de * std::sin(w * t)), 0.0};
+    ASSERT_NO_THROW(r.step(in, 0.01)) << "at t = " << t;
+    const auto o = r.outputs();
+    max_phi = std::max(max_phi, std::abs(o.euler.x()));
+    if (t > 30.0) {
+      amp_y = std::max(amp_y, std::abs(o.probe_ned.y() - p0.y()));
+      amp_z = std::max(amp_z, std::abs(o.probe_ned.z() - p0.z()));
+    }
+  }
+  std::printf("lateral sine 1 m, 4 s (2.5 m/s^2 asked, 1 m/s^2 allowed): probe amplitude y %.3f z %.3f m, max bank %.1f deg\n",
+              amp_y, amp_z, max_phi * 180.0 / M_PI);
+  // Bounded by the command limit: a double integrator at 1 m/s^2 and 4 s flies at most
+  // about (4/pi) a_max / w^2 = 0.52 m; the inner loop's overshoot adds a little.
+  EXPECT_GT(amp_y, 0.4);
+  EXPECT_LT(amp_y, 0.8);
+  EXPECT_LT(amp_z, 0.3);   // roll moves the probe, 0.54 m right of the centreline, vertically
+  EXPECT_LT(max_phi, 20.0 * M_PI / 180.0);
+}
+
 // Anti-windup and the engine's band (autopilot.cpp): a target 5 m ahead along track (the
 // retreat's and approach's scale) asks for more than the engine gives at once. The throttle
 // command stays at or below military power (0.77) and the loop settles: after 30 s the
