@@ -43,15 +43,21 @@ AutopilotWeights class_weights(Maneuverability m) {
   //   crab 1 deg; throttle 0.1, elevator 2 deg, aileron 3 deg, rudder 3 deg.
   // Per class (README "Maneuverability classes"): the allowed probe position error e_pos
   // (y, h; x twice that: along-track error only shifts the time of contact), integral
-  // i_pos and probe velocity relative to the reference e_vel. The position-loop bandwidth
-  // of an LQR on a double integrator with weights q, r is (q / r)^(1/4): each halving of
-  // e_pos raises it by sqrt(2); i_pos = 3 e_pos keeps the integral ~3x slower than the
-  // position loop (less overshoot).
+  // i_pos and probe velocity relative to the reference e_vel. i_pos = 3 e_pos keeps the
+  // integral ~3x slower than the position loop (less overshoot). What sets the position
+  // loop's bandwidth is the ratio e_vel / e_pos (the cost of a position error against that
+  // of the probe velocity that would remove it, about 1 / time constant): 1, 0.375 and
+  // 0.125 rad/s. A less maneuverable class accepts a larger position error and moves its
+  // probe more gently (smaller e_vel); with the reference's velocity and acceleration fed
+  // forward the commanded trajectory (the class's command filter) is flown all the same.
+  // Measured (services/receiver/README.md, step responses): inner-loop rise 1.27 / 2.08 /
+  // 3.94 s in y. Until 18 Dec e_vel grew with the class (0.1, 0.15, 0.25 m/s): the ratio
+  // then fell only from 1 to 0.6 and the inner loops differed 1.3x.
   double e_pos = 0.1, i_pos = 0.3, e_vel = 0.1;  // [m], [m s], [m/s]
   switch (m) {
     case Maneuverability::High: e_pos = 0.1; i_pos = 0.3; e_vel = 0.1; break;
-    case Maneuverability::Medium: e_pos = 0.2; i_pos = 0.6; e_vel = 0.15; break;
-    case Maneuverability::Low: e_pos = 0.4; i_pos = 1.2; e_vel = 0.25; break;
+    case Maneuverability::Medium: e_pos = 0.2; i_pos = 0.6; e_vel = 0.075; break;
+    case Maneuverability::Low: e_pos = 0.4; i_pos = 1.2; e_vel = 0.05; break;
   }
   auto b = [](double max) { return 1.0 / (max * max); };
   const double deg = 1.0 / kDeg;
