@@ -32,6 +32,16 @@
         </resourceLimitsQos>
       </topic>
       <qos>
+        <!-- No heartbeat piggybacked on the data (every writer): Fast DDS 2.9 adds a heartbeat to
+             every sample while its history is full or a sample not yet acknowledged by every
+             reader has left it (KEEP_LAST replaced it): readers acknowledge at heartbeats only,
+             so with the 0.5 s heartbeat below that is nearly always; every reader then
+             answers with an ACKNACK, sent from its event thread after heartbeatResponseDelay:
+             two more thread wake-ups and one more message per pair and a few steps. Readers now
+             answer the periodic heartbeats only; a lost sample is asked for at the next one
+             (idl/PROTOCOL.md "QoS"). Measured: -15 % voluntary context switches, -16 % CPU per step
+             (deploy/launcher/BENCH.md section 8). -->
+        <disable_heartbeat_piggyback>true</disable_heartbeat_piggyback>
         <reliability><kind>RELIABLE</kind><max_blocking_time><sec>1</sec></max_blocking_time></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
@@ -69,6 +79,7 @@
         <resourceLimitsQos><max_samples>512</max_samples><max_instances>512</max_instances><max_samples_per_instance>1</max_samples_per_instance></resourceLimitsQos>
       </topic>
       <qos>
+        <disable_heartbeat_piggyback>true</disable_heartbeat_piggyback>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
@@ -92,6 +103,7 @@
         <resourceLimitsQos><max_samples>512</max_samples><max_instances>512</max_instances><max_samples_per_instance>1</max_samples_per_instance></resourceLimitsQos>
       </topic>
       <qos>
+        <disable_heartbeat_piggyback>true</disable_heartbeat_piggyback>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <liveliness>
