@@ -809,10 +809,11 @@ def campaign_bench(build, run_one, repeats=2, seeds=2, jobs=None, strategy=2, tu
 
 # ---------------------------------------------------------------- scaling
 
-def scale_scenario(n, duration_s, domain):
+def scale_scenario(n, duration_s, domain, window=None):
     """n reduced receivers on one tanker with n hoses 5 m apart sideways (y = -2.5 (n-1)
     ... +2.5 (n-1) m; 8 receivers span 35 m, about the KC-135's 39.9 m wing), each with
-    the short docking cycle of deploy/scenarios/multi-3.yaml."""
+    the short docking cycle of deploy/scenarios/multi-3.yaml. Strict lockstep (the
+    schema's run.window_steps, 1) unless `window` is given."""
     drogues, receivers = [], []
     for i in range(n):
         y = (i - (n - 1) / 2.0) * 5.0
@@ -820,15 +821,18 @@ def scale_scenario(n, duration_s, domain):
         receivers.append(f"  - {{id: {i + 1}, drogue: {i + 1}, model: reduced, start_d_m: [-6, 0, 0], "
                          f"guidance: {{strategy: {1 + i % 3}, attempts: 2, standby_m: 4, observe_s: 2, "
                          f"closing_speed_mps: 1.0, start_s: 2, cycle_s: 13}}}}\n")
-    return (f"name: scale-{n}\nseed: 7\nrun: {{dt_s: 0.01, duration_s: {duration_s}, domain: {domain}}}\n"
+    w = f", window_steps: {int(window)}" if window else ""
+    return (f"name: scale-{n}\nseed: 7\nrun: {{dt_s: 0.01, duration_s: {duration_s}, domain: {domain}{w}}}\n"
             "atmosphere: {turbulence: {level: light}, wake: {enabled: true}}\n"
             "tanker:\n  speed_mps: 120\n  altitude_m: 3000\n  drogues:\n" + "".join(drogues)
             + "receivers:\n" + "".join(receivers))
 
 
-def scale(build, duration_s, run_one, counts=(1, 2, 4, 8), repeats=3):
+def scale(build, duration_s, run_one, counts=(1, 2, 4, 8), repeats=3, window=None):
     """`deploy/aar bench scaling` (alias scale): wall time per simulated second for 1, 2,
-    4, 8 receivers, medians over repeats, and the growth relative to linear.
+    4, 8 receivers, medians over repeats, and the growth relative to linear. Strict
+    lockstep (W = 1) as always, or run.window_steps = `window`
+    (`/usr/bin/python3 deploy/launcher/bench_ab.py scaling --window 16`).
 
     One federation per count (3 + 3n processes), run one after the other, each on its
     own DDS domain (214-217); the CPU columns say where the time goes."""
@@ -844,7 +848,7 @@ def scale(build, duration_s, run_one, counts=(1, 2, 4, 8), repeats=3):
             for i, n in enumerate(counts):
                 total += 1
                 scen = Path(d) / f"scale-{n}.yaml"
-                scen.write_text(scale_scenario(n, duration_s, 214 + i % 4))
+                scen.write_text(scale_scenario(n, duration_s, 214 + i % 4, window))
                 code, run_dir, summary = run_one(build, scen, Path(d) / f"run-{rep}-{n}", quiet=True, plots=False)
                 run = (summary or {}).get("run") or {}
                 cpu = {}
@@ -865,7 +869,7 @@ def scale(build, duration_s, run_one, counts=(1, 2, 4, 8), repeats=3):
                 note(f"repeat {rep + 1}/{repeats}, {n} receivers: {'ok' if ok else f'exit {code}'}, "
                      f"{per[n][-1]['wall']:.3f} wall s / sim s")
     print(f"scaling: n reduced receivers (n hoses on one tanker), {duration_s} s simulated, dt 0.01 s, "
-          f"{repeats} repeat(s), median")
+          f"W = {window or 1}, {repeats} repeat(s), median")
     print("CPU columns: CPU seconds per simulated second (master not counted); chain: one receiver's "
           "receiver + sensor + guidance; vs linear: (t_n / t_1) / n, <= 1 is linear or better")
     print(f"{'receivers':>9} | {'processes':>9} | {'ok':>5} | {'wall s / sim s':>14} | {'range':>11} | "
