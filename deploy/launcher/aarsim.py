@@ -429,7 +429,7 @@ def main():
     b.add_argument("--duration", type=float,
                    help="scaling: simulated s per run (10); federation: override the scenario's duration")
     b.add_argument("--window", type=int,
-                   help="run.window_steps of the window-mode figures (lockstep: 8; federation: the scenario's own, default.yaml 16; soak: 1; 1: none)")
+                   help="run.window_steps of the window-mode figures (lockstep: 8; federation: the scenario's own, default.yaml 16; soak: 1; 1: none; scaling: strict lockstep unless given)")
     b.add_argument("--secure", action="store_true", help="lockstep: plain vs DDS Security")
     b.add_argument("--seeds", type=int, default=2, help="campaign: seeds (runs) per measured campaign")
     b.add_argument("--jobs", type=int, help="campaign: runs at once (default: cores)")
@@ -506,7 +506,7 @@ def main():
         import bench
         rep = a.repeats
         if a.what in ("scale", "scaling"):
-            sys.exit(bench.scale(a.build, a.duration or 10.0, run_one, repeats=rep or 3))
+            sys.exit(bench.scale(a.build, a.duration or 10.0, run_one, repeats=rep or 3, window=a.window))
         if a.what == "federation":
             sys.exit(bench.federation_bench(a.build, rep or 3, a.duration, a.window))
         if a.what == "campaign":
