@@ -832,7 +832,7 @@ def scale(build, duration_s, run_one, counts=(1, 2, 4, 8), repeats=3, window=Non
     """`deploy/aar bench scaling` (alias scale): wall time per simulated second for 1, 2,
     4, 8 receivers, medians over repeats, and the growth relative to linear. Strict
     lockstep (W = 1) as always, or run.window_steps = `window`
-    (`/usr/bin/python3 deploy/launcher/bench_ab.py scaling --window 16`).
+    (`deploy/aar bench scaling --window 16`).
 
     One federation per count (3 + 3n processes), run one after the other, each on its
     own DDS domain (214-217); the CPU columns say where the time goes."""
