@@ -241,23 +241,24 @@ TEST(Autopilot, HighClassFollowsDrogueOscillation) {
 
 // A target beyond the command limit: a 1 m, 4 s lateral sine asks for 2.5 m/s^2, the
 // command filter gives 1 m/s^2 (max_command_accel), so the probe flies a smaller, bounded
-// oscillation and the aircraft stays in a moderate bank for the whole minute. The sine
-// starts smoothly (amplitude a smoothstep over 10 s): the command filter starts with the
-// reference's velocity, and a lateral reference velocity of 1.57 m/s at t = 0, which the
-// aircraft does not have, is a step that departs it in about 2 s (measured; README
-// "Limits on what is commanded"). Before this test the README said such a sine diverges in
-// still air; that was this start, not the sine.
-TEST(Autopilot, LateralSineBeyondTheCommandLimitIsFlownBounded) {
+// oscillation and the aircraft stays in a moderate bank for the whole minute; flown twice,
+// started smoothly (amplitude a smoothstep over 10 s) and at full amplitude, whose
+// reference moves at 1.57 m/s laterally at the first call. Until 18 Dec the command filter
+// started with the reference's velocity, and that start departed the aircraft in about
+// 2 s (README "Limits on what is commanded"); the README then said such a sine diverges.
+class LateralSine : public ::testing::TestWithParam<double> {};
+
+TEST_P(LateralSine, BeyondTheCommandLimitIsFlownBounded) {
   const F16ReceiverConfig c = paper_condition(Maneuverability::High);
   F16Receiver r(c);
   ReceiverInputs in = still_air(c);
   const Eigen::Vector3d p0 = c.start_probe_ned;
-  const double w = 2.0 * M_PI / 4.0, a = 1.0, ramp = 10.0;
+  const double w = 2.0 * M_PI / 4.0, a = 1.0, ramp = GetParam();
   double amp_y = 0, amp_z = 0, max_phi = 0;
   for (int k = 0; k < 6000; ++k) {
     const double t = k * 0.01;
     double e = 1.0, de = 0.0;
-    if (t < ramp) {
+    if (ramp > 0.0 && t < ramp) {
       const double u = t / ramp;
       e = u * u * (3.0 - 2.0 * u);
       de = 6.0 * u * (1.0 - u) / ramp;
@@ -272,8 +273,8 @@ TEST(Autopilot, LateralSineBeyondTheCommandLimitIsFlownBounded) {
       amp_z = std::max(amp_z, std::abs(o.probe_ned.z() - p0.z()));
     }
   }
-  std::printf("lateral sine 1 m, 4 s (2.5 m/s^2 asked, 1 m/s^2 allowed): probe amplitude y %.3f z %.3f m, max bank %.1f deg\n",
-              amp_y, amp_z, max_phi * 180.0 / M_PI);
+  std::printf("lateral sine 1 m, 4 s (2.5 m/s^2 asked, 1 m/s^2 allowed), ramp %.0f s: probe amplitude y %.3f z %.3f m, "
+              "max bank %.1f deg\n", ramp, amp_y, amp_z, max_phi * 180.0 / M_PI);
   // Bounded by the command limit: a double integrator at 1 m/s^2 and 4 s flies at most
   // about (4/pi) a_max / w^2 = 0.52 m; the inner loop's overshoot adds a little.
   EXPECT_GT(amp_y, 0.4);
@@ -281,6 +282,11 @@ TEST(Autopilot, LateralSineBeyondTheCommandLimitIsFlownBounded) {
   EXPECT_LT(amp_z, 0.3);   // roll moves the probe, 0.54 m right of the centreline, vertically
   EXPECT_LT(max_phi, 20.0 * M_PI / 180.0);
 }
+
+INSTANTIATE_TEST_SUITE_P(Autopilot, LateralSine, ::testing::Values(10.0, 0.0),
+                         [](const ::testing::TestParamInfo<double>& p) {
+                           return p.param > 0 ? std::string("StartedSmoothly") : std::string("StartedAtFullAmplitude");
+                         });
 
 // Anti-windup and the engine's band (autopilot.cpp): a target 5 m ahead along track (the
 // retreat's and approach's scale) asks for more than the engine gives at once. The throttle

@@ -275,7 +275,15 @@ Controls ProbeAutopilot::command(const StateVec& x, const Eigen::Vector3d& targe
   // (position and velocity) is what the loop tracks over the step, then it is advanced
   // to t_k + dt with the reference of t_k.
   if (!filter_init_) {
-    filter_.reset(probe_ned(x), target_vel_ned);
+    // It starts with the probe's own velocity, not the reference's: a reference that
+    // already moves at the first call (a third party's guidance, a study's sine) is then
+    // joined within the filter's acceleration limit, where starting with its velocity was
+    // a velocity step the aircraft did not have (a 1.57 m/s lateral one departed it in
+    // about 2 s; README "Limits on what is commanded"). Trimmed on a still reference, as
+    // every scenario starts, the two are equal to the bit (checked on default.yaml).
+    const Eigen::Matrix3d R = dcm_ned_to_body(x[kPhi], x[kTheta], x[kPsi]);
+    const Eigen::Vector3d omega(x[kP], x[kQ], x[kR]);
+    filter_.reset(probe_ned(x), R.transpose() * (Eigen::Vector3d(x[kU], x[kV], x[kW]) + omega.cross(cfg_.probe_b)));
     last_target_vel_ = target_vel_ned;
     filter_init_ = true;
   }
