@@ -96,9 +96,13 @@ TEST(Owners, AForeignWriterOfADataTopicWithOtherValuesStopsThePlainRunNamingIt) 
             std::string::npos)
       << line;
   EXPECT_NE(line.find(", whose owner is 'counter-"), std::string::npos) << line;
+  // The rogue shadows the run's first samples (stamp 0), so the run may stop before a slow
+  // participant has joined: that one never sees the abort (the master is gone) and ends by
+  // its own join timeout (exit 5; seen once in a clean 'deploy/aar test', counter-c, as in
+  // AForeignStepDoneStopsTheRunNamingIt). Every participant that joined exits 3 or 4.
   int failed = 0;
   for (const auto& [n, c] : r.codes) {
-    EXPECT_TRUE(c == 3 || c == 4) << n << " exited " << c;
+    EXPECT_TRUE(c == 3 || c == 4 || c == 5) << n << " exited " << c;
     if (c != 4) continue;
     ++failed;
     // the reader that saw it records the conflict for summary.json
