@@ -507,7 +507,7 @@ std::string Master::on_done(const msg::StepDone& d, const WriterId& writer, std:
 std::string Master::on_lost(const WriterId& writer) const {
   if (phase_ == Phase::stopped || phase_ == Phase::aborted) return {};
   for (const auto& [idx, p] : peers_)
-    if (p.has_done_writer && p.done_writer == writer)
+    if ((p.has_done_writer && p.done_writer == writer) || (p.joined && p.join_writer == writer))
       return "participant " + describe(p) +
              " lost: its liveliness expired (process died, hung hard, or its network link is gone)";
   return {};

@@ -323,7 +323,7 @@ int DdsRuntime::run_loop() {
   auto& log = *log_;
   tick_reader_ = dds_.reader<msg::Tick>(qos::control_reader);
   join_reader_ = dds_.reader<msg::Join>(qos::control_reader);
-  join_writer_ = dds_.writer<msg::Join>(qos::control_writer);
+  join_writer_ = dds_.writer<msg::Join>(qos::join_writer);
   done_writer_ = dds_.writer<msg::StepDone>(qos::done_writer);
   attach_reader(tick_reader_, true);
   attach_reader(join_reader_, true);
@@ -341,12 +341,14 @@ int DdsRuntime::run_loop() {
   core_->owners().describe_unknown = [this](const lockstep::Prefix& p) { return dds_.describe_remote(p); };
   if (config_error.empty()) connect_ports();
 
-  // Liveliness: MANUAL_BY_TOPIC on StepDone, asserted from a thread of its own so that
-  // long steps do not look like a dead process (a hung step is caught by the deadline).
+  // Liveliness: MANUAL_BY_TOPIC on the Join writer (protocol revision 2; not on StepDone,
+  // where Fast DDS 2.9 pays a timer restart per sample on both sides: BENCH.md section 12),
+  // asserted from a thread of its own so that long steps do not look like a dead process
+  // (a hung step is caught by the deadline).
   std::atomic<bool> beating{true};
   std::thread heartbeat([&] {
     while (beating) {
-      done_writer_->assert_liveliness();
+      join_writer_->assert_liveliness();
       std::this_thread::sleep_for(std::chrono::milliseconds(200));
     }
   });

@@ -402,7 +402,7 @@ class Federation:
         return {name: codes[name] for name in self.procs}
 
     # Teardown deadlines [s] (wait()). The master exits 0.5 s after its ABORT; it names a
-    # participant that died within about 1.3 s (StepDone liveliness, 1 s lease).
+    # participant that died within about 1.3 s (Join liveliness, 1 s lease).
     GRACE_ABORT_S = 1.2
     GRACE_STOP_S = 60.0
     GRACE_DEATH_S = 2.0

@@ -1,8 +1,9 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- aarsim QoS profiles (README.md, "Protocol"). Every participant of a run loads the
-     same file; names are fixed: aar_participant, aar_data_*, aar_control_*, aar_done_*.
-     Liveliness: StepDone writers assert MANUAL_BY_TOPIC liveliness with a 1 s lease,
-     so the master names a dead participant within about 1-2 s. The participant lease is
+     same file; names are fixed: aar_participant, aar_data_*, aar_control_*, aar_join_*, aar_done_*.
+     Liveliness: the participants' Join writers assert MANUAL_BY_TOPIC liveliness with a 1 s
+     lease from a timer (aar_join_writer), so the master names a dead participant within
+     about 1-2 s; StepDone carries none (protocol revision 2). The participant lease is
      infinite: Fast DDS 2.9.1 aborts (assertion in PDP.cpp) when a lease check races the
      removal of a participant that is leaving (deploy/launcher/TEARDOWN.md); without lease
      checks the race cannot happen. Announcements stay at every 0.4 s. All topics RELIABLE + TRANSIENT_LOCAL + KEEP_LAST:
@@ -96,8 +97,15 @@
       </qos>
     </data_reader>
 
-    <!-- StepDone: keyed by roster index; MANUAL_BY_TOPIC liveliness, 1 s lease. -->
-    <data_writer profile_name="aar_done_writer">
+    <!-- Join writers of the participants (protocol revision 2, idl/PROTOCOL.md): MANUAL_BY_TOPIC
+         liveliness, 1 s lease, asserted by a timer every 0.2 s (never per sample: a Join is
+         written once). The master's second Join reader, aar_join_alive_reader, requests it and
+         names a participant whose Join writer's lease expires (a kill -9 within about 1.2 s).
+         Not on StepDone any more: Fast DDS 2.9 restarts a liveliness timer on the writing and
+         the reading side for every sample of a writer with a finite lease (any kind), which
+         cost about 40 % of strict lockstep's wall time (deploy/launcher/BENCH.md section 12);
+         AUTOMATIC or MANUAL_BY_PARTICIPANT cannot name the dead one in 2.9 (same section). -->
+    <data_writer profile_name="aar_join_writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
         <resourceLimitsQos><max_samples>512</max_samples><max_instances>512</max_instances><max_samples_per_instance>1</max_samples_per_instance></resourceLimitsQos>
@@ -113,7 +121,7 @@
       </qos>
       <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod><nackSupressionDuration><sec>0</sec><nanosec>50000000</nanosec></nackSupressionDuration></times>
     </data_writer>
-    <data_reader profile_name="aar_done_reader">
+    <data_reader profile_name="aar_join_alive_reader">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
         <resourceLimitsQos><max_samples>512</max_samples><max_instances>512</max_instances><max_samples_per_instance>1</max_samples_per_instance></resourceLimitsQos>
@@ -125,6 +133,30 @@
           <kind>MANUAL_BY_TOPIC</kind>
           <lease_duration><sec>1</sec><nanosec>0</nanosec></lease_duration>
         </liveliness>
+      </qos>
+    </data_reader>
+
+    <!-- StepDone: keyed by roster index; no liveliness QoS (revision 2: see the Join profiles). -->
+    <data_writer profile_name="aar_done_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos><max_samples>512</max_samples><max_instances>512</max_instances><max_samples_per_instance>1</max_samples_per_instance></resourceLimitsQos>
+      </topic>
+      <qos>
+        <disable_heartbeat_piggyback>true</disable_heartbeat_piggyback>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod><nackSupressionDuration><sec>0</sec><nanosec>50000000</nanosec></nackSupressionDuration></times>
+    </data_writer>
+    <data_reader profile_name="aar_done_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos><max_samples>512</max_samples><max_instances>512</max_instances><max_samples_per_instance>1</max_samples_per_instance></resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
     </data_reader>
   </profiles>

@@ -57,6 +57,12 @@ TimeMaster::TimeMaster(const Scenario& sc, const RosterEntry& self, std::shared_
   core_->describe_unknown = [this](const lockstep::Prefix& p) { return dds_.describe_remote(p); };
   join_reader_ = dds_.reader<msg::Join>(qos::control_reader);
   done_reader_ = dds_.reader<msg::StepDone>(qos::done_reader);
+  // The liveliness watch (protocol revision 2): a second Join reader requesting
+  // MANUAL_BY_TOPIC with a 1 s lease. It matches the participants' Join writers (which
+  // assert from a timer, never per sample); its samples are never taken (depth 1 per
+  // instance), only its liveliness status is read. A revision 1 participant's Join writer
+  // (automatic) does not match it and still joins through join_reader_.
+  alive_reader_ = dds_.reader<msg::Join>(qos::join_alive_reader);
   tick_writer_ = dds_.writer<msg::Tick>(qos::control_writer);
   // The master joins too, so that every participant knows the Ticks' writer (its GUID
   // prefix) before it acts on one (idl/PROTOCOL.md "Owners").
@@ -78,12 +84,16 @@ TimeMaster::TimeMaster(const Scenario& sc, const RosterEntry& self, std::shared_
   mask << dds::StatusMask::subscription_matched();
   c.set_enabled_statuses(mask);
   waitset_.attach_condition(c);
+  auto& ca = alive_reader_->get_statuscondition();
+  ca.set_enabled_statuses(dds::StatusMask::liveliness_changed());
+  waitset_.attach_condition(ca);
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
 }
 
 TimeMaster::~TimeMaster() {
   waitset_.detach_condition(done_reader_->get_statuscondition());
+  waitset_.detach_condition(alive_reader_->get_statuscondition());
   for (auto& [r, rc] : read_conditions_) {
     waitset_.detach_condition(*rc);
     r->delete_readcondition(rc);
@@ -183,13 +193,17 @@ std::string TimeMaster::poll(double timeout_s) {
   });
   if (!failure.empty()) return failure;
 
-  // A StepDone writer that lost liveliness (MANUAL_BY_TOPIC lease) or whose
+  // A Join writer that lost liveliness (MANUAL_BY_TOPIC lease, revision 2), a StepDone
+  // writer that did (revision 1 participants, if the StepDone reader requested it) or whose
   // participant vanished: the process died or its link is gone.
+  dds::LivelinessChangedStatus la;
+  alive_reader_->get_liveliness_changed_status(la);
+  if (la.not_alive_count_change > 0) failure = core_->on_lost(writer_id(la.last_publication_handle));
   dds::LivelinessChangedStatus lc;
   done_reader_->get_liveliness_changed_status(lc);
   dds::SubscriptionMatchedStatus ms;
   done_reader_->get_subscription_matched_status(ms);
-  if (lc.not_alive_count_change > 0) failure = core_->on_lost(writer_id(lc.last_publication_handle));
+  if (failure.empty() && lc.not_alive_count_change > 0) failure = core_->on_lost(writer_id(lc.last_publication_handle));
   if (failure.empty() && ms.current_count_change < 0) failure = core_->on_lost(writer_id(ms.last_publication_handle));
   return failure;
 }

@@ -57,6 +57,7 @@ class TimeMaster {
   std::unique_ptr<lockstep::Master> core_;
   dds::DataReader* join_reader_;
   dds::DataReader* done_reader_;
+  dds::DataReader* alive_reader_;  // Join, MANUAL_BY_TOPIC 1 s requested: the liveliness watch
   dds::DataWriter* tick_writer_;
   dds::DataWriter* join_writer_;
   std::array<uint8_t, 12> own_prefix_{};

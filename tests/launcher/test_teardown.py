@@ -123,7 +123,7 @@ with tempfile.TemporaryDirectory(prefix="aar-test-teardown-") as d:
         check(code != 0, f"{label}: a run with a stopped service exits non-zero ({code})")
         check("aar run: FAILED: " in err, f"{label}: the launcher reports the failure ({err[-800:]})")
         # The master names counter-b, the stopped one; now and then (1 in 6 here) a peer of
-        # it instead, whose StepDone liveliness lapsed as well while counter-b was stopped.
+        # it instead, whose Join liveliness lapsed as well while counter-b was stopped.
         # Which participant the master names is not this test's subject (printed only).
         if "aar run: FAILED: counter-b" not in err:
             print(f"note: {label}: the master named another participant: "

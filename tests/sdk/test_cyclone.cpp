@@ -113,7 +113,7 @@ TEST(Cyclone, CounterOnCycloneDdsKeepsTheFastDdsFederationExact) {
 
 TEST(Cyclone, KilledCycloneParticipantIsNamedByTheMasterWithin3s) {
   // GIVEN a long run; WHEN the Cyclone process is killed (-9) mid-run THEN its
-  // MANUAL_BY_TOPIC StepDone liveliness (1 s lease, asserted by Cyclone) expires and the
+  // MANUAL_BY_TOPIC Join liveliness (1 s lease, asserted by Cyclone) expires and the
   // master aborts naming 'b' within 3 s; the others exit 3.
   Federation f("kill", 192, 600.0);
   const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(20);

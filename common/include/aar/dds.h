@@ -48,7 +48,9 @@ constexpr const char* data_writer = "aar_data_writer";      // vehicle/state top
 constexpr const char* data_reader = "aar_data_reader";
 constexpr const char* control_writer = "aar_control_writer"; // Join, Tick
 constexpr const char* control_reader = "aar_control_reader";
-constexpr const char* done_writer = "aar_done_writer";       // StepDone (MANUAL_BY_TOPIC liveliness)
+constexpr const char* join_writer = "aar_join_writer";       // participants' Join (MANUAL_BY_TOPIC liveliness)
+constexpr const char* join_alive_reader = "aar_join_alive_reader"; // the master's liveliness watch on Join
+constexpr const char* done_writer = "aar_done_writer";       // StepDone (no liveliness QoS: protocol revision 2)
 constexpr const char* done_reader = "aar_done_reader";
 }  // namespace qos
 

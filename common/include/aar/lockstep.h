@@ -202,7 +202,8 @@ class Master {
   std::function<std::string(const Prefix&)> describe_unknown;
   /// "'b' (#2, GUID prefix ..., pid 7 on h)" for a joined peer's prefix, else what is known.
   std::string describe_writer(const Prefix& p) const;
-  /// The StepDone writer `writer` lost liveliness or vanished.
+  /// The Join writer `writer` lost liveliness (protocol revision 2), or the StepDone writer
+  /// `writer` lost liveliness (revision 1 participants) or vanished.
   std::string on_lost(const WriterId& writer) const;
 
   // ---- time ----

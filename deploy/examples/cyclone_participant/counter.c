@@ -137,18 +137,21 @@ int main(int argc, char **argv) {
   dds_qos_t *control = base_qos(1, 512);
   dds_qos_t *data = base_qos(32, 128);
   dds_qos_t *done = base_qos(1, 512);
-  /* StepDone: MANUAL_BY_TOPIC liveliness, lease 1 s, asserted every 0.2 s below. */
-  dds_qset_liveliness(done, DDS_LIVELINESS_MANUAL_BY_TOPIC, DDS_SECS(1));
+  /* Join: MANUAL_BY_TOPIC liveliness, lease 1 s, asserted every 0.2 s below (protocol
+   * revision 2; StepDone carries no liveliness QoS). */
+  dds_qos_t *join_q = base_qos(1, 512);
+  dds_qset_liveliness(join_q, DDS_LIVELINESS_MANUAL_BY_TOPIC, DDS_SECS(1));
 
   dds_entity_t rd_tick = dds_create_reader(pp, t_tick, control, NULL);
   dds_entity_t rd_sig = dds_create_reader(pp, t_sig, data, NULL);
-  dds_entity_t wr_join = dds_create_writer(pp, t_join, control, NULL);
+  dds_entity_t wr_join = dds_create_writer(pp, t_join, join_q, NULL);
   dds_entity_t wr_done = dds_create_writer(pp, t_done, done, NULL);
   dds_entity_t wr_sig = dds_create_writer(pp, t_sig, data, NULL);
   if (rd_tick < 0 || rd_sig < 0 || wr_join < 0 || wr_done < 0 || wr_sig < 0) die("create readers/writers", -1);
   dds_delete_qos(control);
   dds_delete_qos(data);
   dds_delete_qos(done);
+  dds_delete_qos(join_q);
 
   dds_entity_t ws = dds_create_waitset(pp);
   dds_entity_t rc_tick = dds_create_readcondition(rd_tick, DDS_ANY_STATE);
@@ -171,7 +174,6 @@ int main(int argc, char **argv) {
   if (!strcmp(misbehave, "twice")) {
     dds_qos_t *q = base_qos(1, 512);
     dds_entity_t wr_join2 = dds_create_writer(pp, t_join, q, NULL);
-    dds_qset_liveliness(q, DDS_LIVELINESS_MANUAL_BY_TOPIC, DDS_SECS(1));
     wr_done2 = dds_create_writer(pp, t_done, q, NULL);
     dds_delete_qos(q);
     join.pid += 1;
@@ -213,7 +215,7 @@ int main(int argc, char **argv) {
   while (exit_code < 0) {
     dds_waitset_wait(ws, NULL, 0, DDS_MSECS(50));
     if (now_ns() - last_assert > DDS_MSECS(200)) {
-      dds_assert_liveliness(wr_done);
+      dds_assert_liveliness(wr_join);
       last_assert = now_ns();
     }
 
