@@ -1,3 +1,4 @@
+#include <cmath>
 #include "node.h"
 
 #include <spdlog/fmt/fmt.h>
@@ -48,14 +49,17 @@ class TypedChannel : public RecorderNode::Channel {
   }
   size_t record_side(uint32_t stamp, uint32_t run_id) override {
     size_t n = 0;
-    // Created on first use (the last step): TRANSIENT_LOCAL writers keep their last
-    // samples per key, so a late reader still gets the final ones.
-    if (!side_ && side_participant_) side_ = side_participant_->reader<T>();
+    // TRANSIENT_LOCAL writers keep their last samples per key, so a late reader still
+    // gets the final ones; opened about 2 s before the last step (RecorderNode::step).
+    open_side();
     if (!side_) return 0;
     take_all<T>(side_, [&](const T& s, const dds::SampleInfo&) {
       if (s.header().run_id() == run_id && s.header().step() == stamp) n += put(s, stamp);
     });
     return n;
+  }
+  void open_side() override {
+    if (!side_ && side_participant_) side_ = side_participant_->reader<T>();
   }
   std::vector<uint32_t> missing(uint32_t stamp) const override {
     std::vector<uint32_t> m;
@@ -233,11 +237,27 @@ void RecorderNode::record_last(NodeContext& ctx, double wait_s) {
   last_done_ = true;
 }
 
+namespace {
+uint64_t side_lead_steps(NodeContext& ctx) {
+  return static_cast<uint64_t>(std::ceil(2.0 / ctx.scenario().dt()));
+}
+}  // namespace
+
 void RecorderNode::step(NodeContext& ctx, const StepInfo& s) {
   const auto t0 = std::chrono::steady_clock::now();
   record_step(s.k);
   last_k_ = s.k;
   stepped_ = true;
+  // The side readers (last stamp) are created about 2 s of simulated time before the
+  // last step, not in it: a reader created in the last step had to be discovered first,
+  // which through a discovery server on three hosts took 0.5-1.0 s of the wait below
+  // and, under the load of a full test run, once more than all of it (a sample missing
+  // from the recording; tests/multi Distributed.ThreeHostsWithDiscoveryServer...).
+  // Earlier they would receive every sample of the run: more deliveries per step.
+  if (!side_open_ && static_cast<uint64_t>(s.k) + 1 + side_lead_steps(ctx) >= s.end_step) {
+    for (auto& c : channels_) c->open_side();
+    side_open_ = true;
+  }
   // Last step: wait for the final outputs (stamped end_step) before reporting done, with
   // half the step deadline as the bound (the master aborts a step after the deadline).
   if (s.k + 1 == s.end_step) record_last(ctx, 0.5 * ctx.scenario().get<double>("run.step_deadline_s"));

@@ -67,6 +67,8 @@ class RecorderNode : public Node {
     virtual void forget_before(uint32_t stamp) = 0;
     /// Records samples stamped `stamp` from the side reader (the last stamp).
     virtual size_t record_side(uint32_t stamp, uint32_t run_id) = 0;
+    /// Creates the side reader (before the last step, so that it is matched by then).
+    virtual void open_side() = 0;
     std::string topic;
     uint64_t count = 0;
   };
@@ -83,6 +85,7 @@ class RecorderNode : public Node {
   uint32_t last_k_ = 0;
   bool stepped_ = false;
   bool last_done_ = false;
+  bool side_open_ = false;
   std::chrono::steady_clock::time_point t_start_;
   double busy_s_ = 0.0, max_step_s_ = 0.0;
   uint64_t steps_ = 0;
